@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.22)
+
+# The version lives here and only here; drqn/version.hpp and the package config take it from this.
+project(drqn VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "3D obstacle avoidance for mobile robots with a narrow depth camera (DRQN)")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DRQN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DRQN_BUILD_BENCH "Build the Google Benchmark programs under tests/bench" ON)
+option(DRQN_BUILD_TOOLS "Build the command-line drivers" ON)
+option(DRQN_NATIVE "Compile the Eigen-only rl module for the host CPU (-march=native)" ON)
+option(DRQN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRQN_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/drqnHelpers.cmake)
+
+# ---- dependencies (Debian 12 packages) -------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# PCL's config pulls in VTK, whose targets name MPI::MPI_C: MPI must be found first.
+find_package(MPI QUIET COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET GLOBAL bullet)
+find_package(Threads REQUIRED)
+if(DRQN_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+endif()
+
+# PCL's imported variables carry definitions and include paths; wrap them in one target.
+add_library(drqn_pcl_deps INTERFACE)
+target_include_directories(drqn_pcl_deps SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_link_libraries(drqn_pcl_deps INTERFACE ${PCL_LIBRARIES})
+install(TARGETS drqn_pcl_deps EXPORT drqnTargets)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/drqn/version.hpp @ONLY)
+
+# ---- modules: one target each, one folder each ------------------------------------------------
+set(DRQN_MODULES pointcloud costmap rl sim)
+set(DRQN_ENABLE_MODULES "${DRQN_MODULES}" CACHE STRING
+    "Modules to build (a subset speeds up work on one module; dependants need their deps)")
+foreach(module IN LISTS DRQN_ENABLE_MODULES)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+if(DRQN_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+if(DRQN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(DRQN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
+endif()
+
+# ---- install and package export ---------------------------------------------------------------
+install(DIRECTORY include/drqn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/drqn/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/drqn)
+install(EXPORT drqnTargets NAMESPACE drqn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drqn)
+configure_package_config_file(cmake/drqnConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/drqnConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drqn)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/drqnConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/drqnConfig.cmake ${PROJECT_BINARY_DIR}/drqnConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drqn)
+install(DIRECTORY data/configs data/scenarios data/models
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/drqn OPTIONAL)

@@ -1,0 +1,33 @@
+/// @file voxel_grid.hpp  Voxel-grid down-sampling with the semantics of pcl::VoxelGrid.
+#pragma once
+
+#include "drqn/pointcloud/types.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace drqn::pointcloud {
+
+/// One point per occupied cubic voxel, at the centroid of the voxel's points, in the order of
+/// pcl::VoxelGrid (voxels sorted by their linear index x + nx*(y + ny*z) over the cloud's
+/// bounding box). Non-finite points are skipped. Unlike pcl::VoxelGrid, which returns the
+/// input unchanged when the grid has more than 2^31 cells, voxel indices are 64-bit: a cloud
+/// spanning kilometres gives the right answer; a grid beyond 2^62 cells throws Error.
+/// The object keeps its buffers between calls: no allocation in steady state.
+class VoxelGrid {
+ public:
+  /// Throws Error unless leaf_m is finite and positive.
+  explicit VoxelGrid(float leaf_m = 0.05f);
+
+  float leaf() const { return leaf_m_; }
+  /// Filters `in` into `out` (unorganized, is_dense). `out` must not alias `in`.
+  void filter(const Cloud& in, Cloud& out);
+
+ private:
+  float leaf_m_;
+  float inverse_leaf_;
+  std::vector<std::uint64_t> keys_, keys_tmp_;
+  std::vector<std::uint32_t> order_, order_tmp_;
+};
+
+}  // namespace drqn::pointcloud

@@ -1,0 +1,9 @@
+# One GoogleTest suite per module, each in its own folder.
+foreach(module IN LISTS DRQN_MODULES)
+  if(TARGET drqn_${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND DRQN_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
