@@ -1,0 +1,64 @@
+/// @file types.hpp  Cell values, the robot pose, the configuration and the error type of the
+/// costmap module.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace YAML {
+class Node;
+}
+
+namespace drqn::costmap {
+
+/// Thrown for bad input or bad configuration; the message names the offending value or file.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Cell values of the exported image (DESIGN.md, "Costmap"); the network input is value/255.
+enum CellValue : std::uint8_t {
+  FREE = 0,        ///< seen free (floor, or seen through)
+  FOOTPRINT = 64,  ///< the robot's footprint, where not OBSTACLE
+  UNKNOWN = 128,   ///< never seen, or forgotten
+  OBSTACLE = 255,  ///< a point between floor_height_m and max_height_m in the column
+};
+
+/// Robot pose in the odometry (world) frame: position in metres, heading in radians
+/// (counter-clockwise from the odometry x axis).
+struct Pose2D {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+/// Parameters of LocalCostmap. Defaults are DESIGN.md's: 6 m x 6 m at 0.1 m (60 x 60 cells).
+struct CostmapConfig {
+  double size_m = 6.0;            ///< side of the square window, m; size/resolution even
+  double resolution_m = 0.1;      ///< cell edge of the exported image, m (> 0)
+  double floor_height_m = 0.05;   ///< points below this are floor (FREE at their column)
+  double max_height_m = 1.35;     ///< points above this (robot height) are ignored
+  double robot_radius_m = 0.25;   ///< footprint: cells whose centre is within this radius
+  /// The memory behind the image is a world-aligned grid of resolution_m/memory_subdivision
+  /// (2 by default: 0.05 m); >= 2 guarantees that a rotated window never skips a memory cell.
+  int memory_subdivision = 2;
+  bool raytrace_clearing = true;  ///< clear the cells each valid ray passed through
+  /// A ray that ends on an obstacle point stops clearing this far (horizontally) before it,
+  /// so that grazing rays do not eat the obstacle's own cells, m (>= 0).
+  double clearing_margin_m = 0.05;
+  bool decay = false;             ///< forget obstacle cells not re-marked for decay_time_s
+  double decay_time_s = 10.0;     ///< age (stamp difference) after which an obstacle decays
+
+  /// Number of cells along one side (size_m / resolution_m).
+  int cells() const;
+  /// Throws Error naming the first field out of its domain.
+  void validate() const;
+  /// Reads keys size, resolution, floor_height, max_height, robot_radius, memory_subdivision,
+  /// raytrace_clearing, clearing_margin, decay, decay_time (metres, seconds); absent keys keep
+  /// their defaults; an unknown key or a bad value throws Error naming it. Validates.
+  static CostmapConfig fromYaml(const YAML::Node& node);
+};
+
+}  // namespace drqn::costmap
