@@ -1,0 +1,4 @@
+drqn_test(test_rl
+  SOURCES
+    test_layers.cpp
+  DEPS drqn::rl)
