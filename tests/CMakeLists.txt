@@ -7,3 +7,7 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND DRQN_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
+
+# The installed package, used by a separate project through find_package(drqn).
+add_test(NAME consumer_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(consumer_install PROPERTIES LABELS install TIMEOUT 600)

@@ -32,20 +32,30 @@ class StatisticalOutlierRemoval {
   double threshold() const { return threshold_; }
 
  private:
-  void computeMeanDistances(std::size_t begin, std::size_t end);
+  struct Scratch {
+    std::vector<float> cx, cy, cz, d2, small;
+    float guess = 0.f;  // squared-distance threshold carried from the last query
+  };
+  void buildGrid(double cell_m);
+  void gather(int ci, int cj, int ck, int r, Scratch& w) const;
+  bool meanFromBlock(std::size_t q, int ci, int cj, int ck, int r, Scratch& w);
+  void meanGrowing(std::size_t q, int r0, Scratch& w);
+  void blockMeans(std::size_t cell_begin, std::size_t cell_end);
 
   int k_;
   double std_mul_;
   double threshold_ = 0.0;
-  // Finite points, as structure of arrays, sorted by grid cell.
-  std::vector<float> xs_, ys_, zs_;
-  std::vector<std::uint32_t> source_index_;  // sorted position -> finite-point index
-  std::vector<std::uint32_t> cell_start_;    // dense cell index -> first sorted position
-  std::vector<std::uint32_t> point_cell_;    // finite-point index -> dense cell index
-  std::vector<std::uint32_t> finite_index_;  // finite-point index -> input index
+  std::vector<std::uint32_t> finite_index_;   // finite-point index -> input index
+  std::vector<float> qx_, qy_, qz_;            // finite points, input order
+  std::vector<float> xs_, ys_, zs_;            // finite points, sorted by grid cell
+  std::vector<std::uint32_t> sorted_source_;  // sorted position -> finite-point index
+  std::vector<std::uint32_t> point_cell_;      // finite-point index -> dense cell index
+  std::vector<std::uint32_t> cell_start_;      // dense cell index -> first sorted position
+  std::vector<std::uint32_t> fill_;            // scratch for the counting sort
   std::vector<float> mean_dist_;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   float cell_ = 0.f, min_x_ = 0.f, min_y_ = 0.f, min_z_ = 0.f;
+  float hi_[3] = {0.f, 0.f, 0.f};
 };
 
 }  // namespace drqn::pointcloud

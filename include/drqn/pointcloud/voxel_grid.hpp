@@ -3,6 +3,7 @@
 
 #include "drqn/pointcloud/types.hpp"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -26,8 +27,10 @@ class VoxelGrid {
  private:
   float leaf_m_;
   float inverse_leaf_;
-  std::vector<std::uint64_t> keys_, keys_tmp_;
+  std::vector<std::uint64_t> keys_, sorted_keys_, keys_tmp_;
   std::vector<std::uint32_t> order_, order_tmp_;
+  std::vector<std::uint32_t> slot_of_cell_;     // dense path: voxel index -> accumulator slot
+  std::vector<std::array<double, 4>> sums_;     // dense path: x, y, z sums and count per slot
 };
 
 }  // namespace drqn::pointcloud

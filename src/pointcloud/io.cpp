@@ -1,0 +1,155 @@
+#include "drqn/pointcloud/io.hpp"
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace drqn::pointcloud {
+
+namespace {
+
+// PCL's reader crashes on some malformed headers: check the header's shape first.
+void checkHeader(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  static const std::set<std::string> keys = {"VERSION", "FIELDS", "SIZE",      "TYPE",  "COUNT",
+                                             "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS"};
+  std::set<std::string> seen;
+  std::string line;
+  for (int n = 1; n <= 64 && std::getline(f, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key, value;
+    words >> key >> value;
+    if (key == "DATA") {
+      if (value != "ascii" && value != "binary" && value != "binary_compressed") {
+        throw Error(path + ": not a valid PCD file (line " + std::to_string(n) +
+                    ": unknown DATA type '" + value + "')");
+      }
+      for (const char* required : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"}) {
+        if (!seen.count(required)) {
+          throw Error(path + ": not a valid PCD file (no " + required + " line in the header)");
+        }
+      }
+      return;
+    }
+    if (!keys.count(key)) {
+      throw Error(path + ": not a valid PCD file (line " + std::to_string(n) + " of the header: '" +
+                  line.substr(0, 40) + "')");
+    }
+    seen.insert(key);
+  }
+  throw Error(path + ": not a valid PCD file (no DATA line)");
+}
+
+}  // namespace
+
+Cloud loadPcd(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, not a PCD file");
+  {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw Error(path + ": cannot be opened for reading");
+  }
+  checkHeader(path);
+  // PCL reports parse problems on stderr; the error thrown here says it once, with the path.
+  const auto verbosity = pcl::console::getVerbosityLevel();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  pcl::PCLPointCloud2 blob;
+  int rc = -1;
+  try {
+    pcl::PCDReader reader;
+    // PCL's reader trusts the header and reads past the end of a truncated binary file:
+    // check the sizes first.
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0, data_type = 0;
+    unsigned int data_idx = 0;
+    if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) < 0) {
+      pcl::console::setVerbosityLevel(verbosity);
+      throw Error(path + ": not a valid PCD file (bad header)");
+    }
+    const std::uintmax_t file_size = fs::file_size(path, ec);
+    const std::uintmax_t payload = static_cast<std::uintmax_t>(blob.width) * blob.height * blob.point_step;
+    if (data_type == 1 && file_size < data_idx + payload) {
+      pcl::console::setVerbosityLevel(verbosity);
+      throw Error(path + ": PCD data is truncated (" + std::to_string(file_size - data_idx) +
+                  " bytes of binary data, the header announces " + std::to_string(payload) + ")");
+    }
+    if (data_type == 2) {
+      std::uint32_t sizes[2] = {0, 0};
+      std::ifstream f(path, std::ios::binary);
+      f.seekg(data_idx);
+      f.read(reinterpret_cast<char*>(sizes), sizeof sizes);
+      if (!f || file_size < data_idx + 8 + std::uintmax_t{sizes[0]} || sizes[1] != payload) {
+        pcl::console::setVerbosityLevel(verbosity);
+        throw Error(path + ": PCD compressed data is truncated or inconsistent with its header");
+      }
+    }
+    rc = reader.read(path, blob);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    pcl::console::setVerbosityLevel(verbosity);
+    throw Error(path + ": not a valid PCD file (" + e.what() + ")");
+  }
+  pcl::console::setVerbosityLevel(verbosity);
+  if (rc < 0) throw Error(path + ": not a valid PCD file (corrupt header or data)");
+  for (const char* field : {"x", "y", "z"}) {
+    if (pcl::getFieldIndex(blob, field) < 0) {
+      throw Error(path + ": PCD has no '" + field + "' field");
+    }
+  }
+  if (blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height) {
+    throw Error(path + ": PCD data is truncated");
+  }
+  Cloud cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
+  return cloud;
+}
+
+void savePcd(const std::string& path, const Cloud& cloud, bool compressed) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(path + ": directory " + dir.string() + " does not exist");
+  std::random_device rd;
+  const fs::path tmp = dir / (target.filename().string() + ".tmp" + std::to_string(rd()));
+  pcl::PCDWriter writer;
+  int rc = -1;
+  try {
+    if (cloud.empty()) {
+      // PCL refuses to write an empty cloud; its header with DATA binary is a valid empty PCD.
+      Cloud empty;
+      std::ofstream f(tmp, std::ios::binary);
+      f << pcl::PCDWriter::generateHeader(empty, 0) << "DATA binary\n";
+      rc = f.good() ? 0 : -1;
+    } else {
+      rc = compressed ? writer.writeBinaryCompressed(tmp.string(), cloud)
+                      : writer.writeBinary(tmp.string(), cloud);
+    }
+  } catch (const std::exception& e) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot write PCD (" + e.what() + ")");
+  }
+  if (rc < 0) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot write PCD");
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot move the written file into place (" + ec.message() + ")");
+  }
+}
+
+}  // namespace drqn::pointcloud

@@ -1,0 +1,25 @@
+/// @file knn_kernels.hpp  Vector kernels of the neighbour search (internal). Plain floats only:
+/// the AVX-512 variants live in their own translation unit, which includes no PCL or Eigen
+/// header, and are chosen at run time when the CPU has them.
+#pragma once
+
+#include <cstddef>
+
+namespace drqn::pointcloud::detail {
+
+/// d2[i] = squared distance of (px, py, pz) to candidate i, rounded exactly as FLANN's
+/// L2_Simple<float>: ((dx*dx + dy*dy) + dz*dz), no fused multiply-add.
+void squaredDistances(const float* cx, const float* cy, const float* cz, std::size_t m, float px,
+                      float py, float pz, float* d2);
+
+/// Copies the values of d2[0, m) that are <= t to out (in order); returns how many.
+std::size_t keepBelow(const float* d2, std::size_t m, float t, float* out);
+
+/// Sum of sqrt(v) over the k smallest of v[0, n) (k <= n; ties at the k-th value counted k
+/// times in all), in double; `kth` receives the k-th smallest value.
+double sumSqrtSmallest(const float* v, std::size_t n, std::size_t k, float* kth);
+
+/// True when the AVX-512 variants are in use on this CPU.
+bool usingAvx512();
+
+}  // namespace drqn::pointcloud::detail

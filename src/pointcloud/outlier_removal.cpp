@@ -1,0 +1,257 @@
+#include "drqn/pointcloud/outlier_removal.hpp"
+
+#include "knn_kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+namespace drqn::pointcloud {
+namespace {
+
+}  // namespace
+
+StatisticalOutlierRemoval::StatisticalOutlierRemoval(int k, double std_mul)
+    : k_(k), std_mul_(std_mul) {
+  if (k < 1) {
+    throw Error("statistical outlier removal: k (number of neighbours) must be >= 1, got " +
+                std::to_string(k));
+  }
+  if (!std::isfinite(std_mul)) {
+    std::ostringstream os;
+    os << "statistical outlier removal: std multiplier must be finite, got " << std_mul;
+    throw Error(os.str());
+  }
+}
+
+
+void StatisticalOutlierRemoval::buildGrid(double cell) {
+  const std::size_t n = qx_.size();
+  cell_ = static_cast<float>(cell);
+  nx_ = static_cast<int>(std::floor((hi_[0] - min_x_) / cell)) + 1;
+  ny_ = static_cast<int>(std::floor((hi_[1] - min_y_) / cell)) + 1;
+  nz_ = static_cast<int>(std::floor((hi_[2] - min_z_) / cell)) + 1;
+  const std::size_t total = static_cast<std::size_t>(nx_) * ny_ * nz_;
+  point_cell_.resize(n);
+  cell_start_.assign(total + 1, 0);
+  const float inv = 1.0f / cell_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int ix = std::min(nx_ - 1, static_cast<int>((qx_[i] - min_x_) * inv));
+    const int iy = std::min(ny_ - 1, static_cast<int>((qy_[i] - min_y_) * inv));
+    const int iz = std::min(nz_ - 1, static_cast<int>((qz_[i] - min_z_) * inv));
+    const auto c = static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix);
+    point_cell_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
+  xs_.resize(n), ys_.resize(n), zs_.resize(n);
+  sorted_source_.resize(n);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t s = fill_[point_cell_[i]]++;
+    xs_[s] = qx_[i], ys_[s] = qy_[i], zs_[s] = qz_[i];
+    sorted_source_[s] = static_cast<std::uint32_t>(i);
+  }
+}
+
+void StatisticalOutlierRemoval::gather(int ci, int cj, int ck, int r, Scratch& w) const {
+  w.cx.clear(), w.cy.clear(), w.cz.clear();
+  const std::size_t stride_z = static_cast<std::size_t>(nx_) * ny_;
+  const int x0 = std::max(ci - r, 0), x1 = std::min(ci + r, nx_ - 1);
+  for (int z = std::max(ck - r, 0); z <= std::min(ck + r, nz_ - 1); ++z) {
+    for (int y = std::max(cj - r, 0); y <= std::min(cj + r, ny_ - 1); ++y) {
+      // Cells along x are contiguous in the sorted arrays.
+      const std::size_t row = static_cast<std::size_t>(z) * stride_z + static_cast<std::size_t>(y) * nx_;
+      const std::uint32_t b = cell_start_[row + x0], e = cell_start_[row + x1 + 1];
+      w.cx.insert(w.cx.end(), xs_.begin() + b, xs_.begin() + e);
+      w.cy.insert(w.cy.end(), ys_.begin() + b, ys_.begin() + e);
+      w.cz.insert(w.cz.end(), zs_.begin() + b, zs_.begin() + e);
+    }
+  }
+}
+
+bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int ck, int r,
+                                              Scratch& w) {
+  const std::size_t want_all = static_cast<std::size_t>(k_) + 1;  // PCL: k + 1 incl. the query
+  const std::size_t m = w.cx.size();
+  const bool whole = ci - r <= 0 && cj - r <= 0 && ck - r <= 0 && ci + r >= nx_ - 1 &&
+                     cj + r >= ny_ - 1 && ck + r >= nz_ - 1;
+  if (m < want_all && !whole) return false;
+  const std::size_t want = std::min(want_all, m);
+  const float px = qx_[q], py = qy_[q], pz = qz_[q];
+  w.d2.resize(m);
+  w.small.resize(m + 16);
+  detail::squaredDistances(w.cx.data(), w.cy.data(), w.cz.data(), m, px, py, pz, w.d2.data());
+  // A threshold keeping between k + 1 and k + 25 candidates, adapted from the last query's.
+  float t = w.guess > 0.f ? w.guess : cell_ * cell_;
+  std::size_t kept = 0;
+  bool fast = false;
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    kept = detail::keepBelow(w.d2.data(), m, t, w.small.data());
+    if (kept < want) {
+      t *= 1.3f;
+    } else if (kept > want + 24) {
+      t *= 0.85f;
+    } else {
+      fast = true;
+      break;
+    }
+  }
+  if (!fast) {
+    std::copy(w.d2.begin(), w.d2.end(), w.small.begin());
+    kept = m;
+  }
+  float kth = 0.f;
+  const double sum = detail::sumSqrtSmallest(w.small.data(), kept, want, &kth);
+  if (!whole) {
+    // Points outside the block are at least r cells plus the gap to the home cell's faces away.
+    const float fx = px - (min_x_ + ci * cell_), fy = py - (min_y_ + cj * cell_),
+                fz = pz - (min_z_ + ck * cell_);
+    const float home = std::max(0.f, std::min({fx, cell_ - fx, fy, cell_ - fy, fz, cell_ - fz}));
+    const float reach = ((r - 1) * cell_ + cell_ + home) * (1.0f - 1e-4f);
+    if (kth > reach * reach) return false;
+  }
+  // PCL sums sqrt of the k + 1 nearest squared distances except the first (the query, 0),
+  // in double; with fewer points it sums what exists and still divides by k.
+  mean_dist_[q] = static_cast<float>(sum / k_);
+  w.guess = kth * 1.1f;
+  return true;
+}
+
+void StatisticalOutlierRemoval::meanGrowing(std::size_t q, int r0, Scratch& w) {
+  const std::uint32_t cell = point_cell_[q];
+  const int ci = static_cast<int>(cell % nx_);
+  const int cj = static_cast<int>((cell / nx_) % ny_);
+  const int ck = static_cast<int>(cell / (static_cast<std::uint32_t>(nx_) * ny_));
+  for (int r = r0;; r = r * 2) {
+    gather(ci, cj, ck, r, w);
+    if (meanFromBlock(q, ci, cj, ck, r, w)) return;
+  }
+}
+
+void StatisticalOutlierRemoval::blockMeans(std::size_t cell_begin, std::size_t cell_end) {
+  Scratch w, wide;
+  const std::size_t stride_z = static_cast<std::size_t>(nx_) * ny_;
+  for (std::size_t cell = cell_begin; cell < cell_end; ++cell) {
+    const std::uint32_t qb = cell_start_[cell], qe = cell_start_[cell + 1];
+    if (qb == qe) continue;
+    const int ci = static_cast<int>(cell % nx_);
+    const int cj = static_cast<int>((cell / nx_) % ny_);
+    const int ck = static_cast<int>(cell / stride_z);
+    gather(ci, cj, ck, 1, w);  // shared by every query of this cell
+    for (std::uint32_t s = qb; s < qe; ++s) {
+      const std::uint32_t q = sorted_source_[s];
+      if (!meanFromBlock(q, ci, cj, ck, 1, w)) {
+        wide.guess = w.guess;
+        meanGrowing(q, 2, wide);
+        w.guess = wide.guess;
+      }
+    }
+  }
+}
+
+void StatisticalOutlierRemoval::filter(const Cloud& in, Cloud& out, int threads) {
+  if (&in == &out) throw Error("statistical outlier removal: output must not alias input");
+  out.clear();
+  out.header = in.header;
+  out.height = 1;
+  out.is_dense = true;
+  finite_index_.clear();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto& p = in[i];
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
+      finite_index_.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  const std::size_t n = finite_index_.size();
+  mean_dist_.assign(n, 0.f);
+  threshold_ = 0.0;
+  if (n == 0) {
+    out.width = 0;
+    return;
+  }
+
+  float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                 std::numeric_limits<float>::max()};
+  float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                 std::numeric_limits<float>::lowest()};
+  qx_.resize(n), qy_.resize(n), qz_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = in[finite_index_[i]];
+    qx_[i] = p.x, qy_[i] = p.y, qz_[i] = p.z;
+    lo[0] = std::min(lo[0], p.x), hi[0] = std::max(hi[0], p.x);
+    lo[1] = std::min(lo[1], p.y), hi[1] = std::max(hi[1], p.y);
+    lo[2] = std::min(lo[2], p.z), hi[2] = std::max(hi[2], p.z);
+  }
+  min_x_ = lo[0], min_y_ = lo[1], min_z_ = lo[2];
+  hi_[0] = hi[0], hi_[1] = hi[1], hi_[2] = hi[2];
+  const double ex = std::max(1e-6, double(hi[0]) - lo[0]);
+  const double ey = std::max(1e-6, double(hi[1]) - lo[1]);
+  const double ez = std::max(1e-6, double(hi[2]) - lo[2]);
+  const double extent = std::max({ex, ey, ez});
+  const double max_cells = std::max(64.0, 4.0 * double(n));
+  auto bounded = [&](double c) {
+    c = std::max(c, extent * 1e-6);
+    while ((std::floor(ex / c) + 1) * (std::floor(ey / c) + 1) * (std::floor(ez / c) + 1) > max_cells) {
+      c *= 1.25;
+    }
+    return c;
+  };
+  // First grid: the point spacing over the cloud's bounding-box surface. The k-NN radius of
+  // a few sample points then sets the cell of the block search (about one radius).
+  buildGrid(bounded(std::sqrt((ex * ey + ey * ez + ex * ez) / double(n))));
+  Scratch w;
+  std::vector<float> radii;
+  const std::size_t samples = std::min<std::size_t>(n, 32);
+  for (std::size_t i = 0; i < samples; ++i) {
+    w.guess = 0.f;
+    meanGrowing(i * n / samples, 1, w);
+    radii.push_back(std::sqrt(w.guess / 1.1f));
+  }
+  std::nth_element(radii.begin(), radii.begin() + radii.size() * 7 / 8, radii.end());
+  const double radius = radii[radii.size() * 7 / 8];
+  buildGrid(bounded(radius > 0 ? radius * 1.05 : extent));
+  const std::size_t cells = cell_start_.size() - 1;
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(n / 1024) + 1));
+  if (threads == 1) {
+    blockMeans(0, cells);
+  } else {
+    // Split the cells so that each thread gets about the same number of points.
+    std::vector<std::thread> pool;
+    std::size_t begin = 0;
+    for (int t = 1; t <= threads; ++t) {
+      const auto target = static_cast<std::uint32_t>(n * t / threads);
+      const std::size_t end =
+          t == threads ? cells
+                       : static_cast<std::size_t>(
+                             std::lower_bound(cell_start_.begin(), cell_start_.end(), target) -
+                             cell_start_.begin());
+      pool.emplace_back([this, begin, end] { blockMeans(begin, end); });
+      begin = std::max(begin, end);
+    }
+    for (auto& th : pool) th.join();
+  }
+
+  // Mean and standard deviation exactly as pcl::StatisticalOutlierRemoval computes them.
+  double sum = 0, sq_sum = 0;
+  for (const float d : mean_dist_) {
+    sum += d;
+    sq_sum += d * d;  // float product, as PCL
+  }
+  const double valid = static_cast<double>(n);
+  const double mean = sum / valid;
+  const double variance = (sq_sum - sum * sum / valid) / (valid - 1);
+  const double stddev = std::sqrt(variance);
+  threshold_ = mean + std_mul_ * stddev;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mean_dist_[i] > threshold_) continue;  // a NaN threshold (one point) keeps it, as PCL
+    out.push_back(in[finite_index_[i]]);
+  }
+  out.width = static_cast<std::uint32_t>(out.size());
+  out.height = 1;
+}
+
+}  // namespace drqn::pointcloud

@@ -1,0 +1,81 @@
+#include "fixtures.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+namespace drqn::pointcloud::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("drqn_test_io_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string errorOf(const std::string& path) {
+  try {
+    loadPcd(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Pcd, RoundTripBinaryAndCompressed) {
+  const auto dir = tempDir("roundtrip");
+  const Cloud c = uniformCloud(1000, 1);
+  for (bool compressed : {false, true}) {
+    const std::string path = (dir / (compressed ? "c.pcd" : "b.pcd")).string();
+    savePcd(path, c, compressed);
+    expectSameCloud(loadPcd(path), c, 0.f);
+  }
+  savePcd((dir / "empty.pcd").string(), Cloud());
+  EXPECT_EQ(loadPcd((dir / "empty.pcd").string()).size(), 0u);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+  }
+}
+
+TEST(Pcd, ReadsTheRealKinectFrame) {
+  const Cloud c = loadPcd(samplePath("kinect/five_people.pcd"));
+  EXPECT_EQ(c.width, 640u);
+  EXPECT_EQ(c.height, 480u);
+}
+
+TEST(Pcd, MissingFileNamesThePath) {
+  const std::string msg = errorOf("/nonexistent/cloud.pcd");
+  EXPECT_NE(msg.find("/nonexistent/cloud.pcd"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no such file"), std::string::npos) << msg;
+}
+
+TEST(Pcd, CorruptAndTruncatedFilesAreClearErrors) {
+  const auto dir = tempDir("corrupt");
+  const std::string garbage = (dir / "garbage.pcd").string();
+  std::ofstream(garbage) << "this is not a point cloud\n\x01\x02\x03";
+  EXPECT_NE(errorOf(garbage).find(garbage), std::string::npos);
+
+  const std::string good = (dir / "good.pcd").string();
+  savePcd(good, uniformCloud(500, 2));
+  const auto size = fs::file_size(good);
+  const std::string truncated = (dir / "truncated.pcd").string();
+  fs::copy_file(good, truncated);
+  fs::resize_file(truncated, size - 1000);
+  EXPECT_NE(errorOf(truncated).find(truncated), std::string::npos) << errorOf(truncated);
+
+  const std::string no_xyz = (dir / "no_xyz.pcd").string();
+  std::ofstream(no_xyz) << "VERSION .7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\n"
+                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2\n";
+  EXPECT_NE(errorOf(no_xyz).find("'x'"), std::string::npos) << errorOf(no_xyz);
+  EXPECT_NE(errorOf(dir.string()).find("directory"), std::string::npos);
+}
+
+TEST(Pcd, SavingIntoAMissingDirectoryFailsAndWritesNothing) {
+  EXPECT_THROW(savePcd("/nonexistent_dir_drqn/out.pcd", uniformCloud(10, 1)), Error);
+  EXPECT_FALSE(fs::exists("/nonexistent_dir_drqn"));
+}
+
+}  // namespace
+}  // namespace drqn::pointcloud::test

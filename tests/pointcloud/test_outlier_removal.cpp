@@ -1,0 +1,113 @@
+#include "fixtures.hpp"
+
+#include <algorithm>
+
+namespace drqn::pointcloud::test {
+namespace {
+
+// Mean distance to the k nearest other points (PCL's definition), by brute force.
+std::vector<double> bruteForceMeans(const Cloud& c, int k) {
+  std::vector<double> means;
+  std::vector<float> d2;
+  for (const auto& p : c) {
+    d2.clear();
+    for (const auto& q : c) {
+      const float dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
+      d2.push_back(dx * dx + dy * dy + dz * dz);
+    }
+    std::sort(d2.begin(), d2.end());
+    double sum = 0;
+    for (std::size_t i = 1; i < std::min<std::size_t>(d2.size(), k + 1); ++i) sum += std::sqrt(double(d2[i]));
+    means.push_back(sum / k);
+  }
+  return means;
+}
+
+TEST(StatisticalOutlierRemoval, KeepsExactlyWhatPclKeeps) {
+  StatisticalOutlierRemoval ours(50, 1.0);
+  VoxelGrid voxel(0.05f);
+  for (const auto& [name, raw] : equalityClouds()) {
+    for (bool voxelize : {false, true}) {
+      SCOPED_TRACE(name + (voxelize ? " voxelized" : " raw"));
+      Cloud cloud;
+      if (voxelize) {
+        voxel.filter(raw, cloud);
+      } else {
+        cloud = raw;
+        cloud.width = static_cast<std::uint32_t>(cloud.size());
+        cloud.height = 1;  // unorganized: PCL then uses its k-d tree
+      }
+      if (cloud.size() > 60000) continue;  // the raw full frames: PCL takes seconds
+      Cloud a, b, b_finite;
+      ours.filter(cloud, a);
+      reference::statisticalOutlierRemoval(cloud, 50, 1.0, b);
+      // PCL gives non-finite points a mean distance of 0 and so keeps them; they are dropped
+      // here (the pipeline never passes them: the voxel grid removes them first).
+      heightCut(b, std::numeric_limits<float>::max(), b_finite);
+      expectSameCloud(a, b_finite, 0.f);
+    }
+  }
+}
+
+TEST(StatisticalOutlierRemoval, OtherParametersMatchPcl) {
+  Cloud cloud;
+  VoxelGrid(0.05f).filter(robotFrameSample("kinect_like_80x60.pcd"), cloud);
+  for (auto [k, s] : {std::pair{1, 1.0}, {8, 0.5}, {30, 2.0}, {120, -0.3}}) {
+    SCOPED_TRACE(k);
+    StatisticalOutlierRemoval ours(k, s);
+    Cloud a, b;
+    ours.filter(cloud, a);
+    reference::statisticalOutlierRemoval(cloud, k, s, b);
+    expectSameCloud(a, b, 0.f);
+  }
+}
+
+TEST(StatisticalOutlierRemoval, MeanDistancesMatchBruteForce) {
+  for (const auto& cloud : {clusteredCloud(3), uniformCloud(1500, 4, 2.0f), uniformCloud(30, 5)}) {
+    StatisticalOutlierRemoval ours(50, 1.0);
+    Cloud out;
+    ours.filter(cloud, out);
+    const auto expected = bruteForceMeans(cloud, 50);
+    ASSERT_EQ(ours.meanDistances().size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      ASSERT_NEAR(ours.meanDistances()[i], expected[i], 1e-6 * expected[i] + 1e-9) << "point " << i;
+    }
+  }
+}
+
+TEST(StatisticalOutlierRemoval, ThreadsDoNotChangeTheResult) {
+  Cloud cloud;
+  VoxelGrid(0.05f).filter(robotFrameSample("kinect_like.pcd"), cloud);
+  StatisticalOutlierRemoval one(50, 1.0), two(50, 1.0);
+  Cloud a, b;
+  one.filter(cloud, a, 1);
+  two.filter(cloud, b, 2);
+  expectSameCloud(a, b, 0.f);
+  EXPECT_EQ(one.meanDistances(), two.meanDistances());
+}
+
+TEST(StatisticalOutlierRemoval, RemovesAnIsolatedPoint) {
+  Cloud cloud;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) cloud.push_back(Point(0.05f * i, 0.05f * j, 0.f));
+  cloud.push_back(Point(0.5f, 0.5f, 3.f));
+  StatisticalOutlierRemoval sor(50, 1.0);
+  Cloud out;
+  sor.filter(cloud, out);
+  ASSERT_FALSE(out.empty());
+  for (const auto& p : out) EXPECT_LT(p.z, 1.f);
+}
+
+TEST(StatisticalOutlierRemoval, BadParametersAreRejected) {
+  EXPECT_THROW(StatisticalOutlierRemoval(0, 1.0), Error);
+  EXPECT_THROW(StatisticalOutlierRemoval(-3, 1.0), Error);
+  EXPECT_THROW(StatisticalOutlierRemoval(50, std::numeric_limits<double>::quiet_NaN()), Error);
+  try {
+    StatisticalOutlierRemoval(0, 1.0);
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("k"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace drqn::pointcloud::test
