@@ -1,0 +1,60 @@
+/// @file types.hpp  Basic types of the sim module: error type, planar pose, seeded RNG.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace drqn::sim {
+
+/// Thrown for bad input or bad configuration; the message names the offending file, field
+/// and value.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Planar pose of the robot in the world frame: position in metres, heading in radians
+/// (counter-clockwise from the world x axis).
+struct Pose2D {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+/// Wraps an angle to [-pi, pi).
+double wrapAngle(double angle_rad);
+
+/// SplitMix64 finaliser: a bijective 64-bit mixing function, used to derive independent
+/// seeds (for example one per environment and episode) from a base seed.
+std::uint64_t mixSeed(std::uint64_t value);
+
+/// Small, fast, seeded pseudo-random generator (xoshiro256**), identical on every platform.
+/// Every random quantity of the simulator comes from one of these; none is seeded from the
+/// clock.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed = 0) { reseed(seed); }
+  /// Restarts the stream from a seed (expanded with SplitMix64).
+  void reseed(std::uint64_t seed);
+  /// Next raw 64-bit value.
+  std::uint64_t next();
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Uniform integer in [lo, hi] (inclusive).
+  int uniformInt(int lo, int hi);
+  /// Standard normal deviate (Box-Muller, both values used).
+  double normal();
+  /// True with probability p.
+  bool bernoulli(double p) { return uniform() < p; }
+
+ private:
+  std::uint64_t s_[4] = {0, 0, 0, 0};
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+}  // namespace drqn::sim

@@ -1,0 +1,5 @@
+set(DRQN_SIM_TEST_SOURCES test_world.cpp test_camera.cpp test_scenario.cpp)
+if(TARGET drqn_costmap)
+  list(APPEND DRQN_SIM_TEST_SOURCES test_env.cpp)
+endif()
+drqn_test(test_sim SOURCES ${DRQN_SIM_TEST_SOURCES} DEPS drqn::sim)
