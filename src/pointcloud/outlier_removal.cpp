@@ -84,24 +84,26 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
   w.d2.resize(m);
   w.small.resize(m + 16);
   detail::squaredDistances(w.cx.data(), w.cy.data(), w.cz.data(), m, px, py, pz, w.d2.data());
-  // A threshold keeping between k + 1 and k + 25 candidates, adapted from the last query's.
+  // A squared-distance threshold keeping k + 1 to k + 7 candidates, from the last query's.
+  // On surfaces the count grows about linearly with it: secant steps converge in one or two.
   float t = w.guess > 0.f ? w.guess : cell_ * cell_;
   std::size_t kept = 0;
-  bool fast = false;
-  for (int attempt = 0; attempt < 16; ++attempt) {
+  float best_t = std::numeric_limits<float>::infinity();
+  std::size_t best_kept = std::numeric_limits<std::size_t>::max();
+  for (int attempt = 0; attempt < 6; ++attempt) {
     kept = detail::keepBelow(w.d2.data(), m, t, w.small.data());
-    if (kept < want) {
-      t *= 1.3f;
-    } else if (kept > want + 24) {
-      t *= 0.85f;
-    } else {
-      fast = true;
-      break;
-    }
+    if (kept >= want && kept < best_kept) best_kept = kept, best_t = t;
+    if (kept >= want && kept <= want + 6) break;
+    const float step = static_cast<float>(want + 3) / static_cast<float>(std::max<std::size_t>(kept, 1));
+    t *= std::min(2.0f, std::max(0.5f, step));
   }
-  if (!fast) {
-    std::copy(w.d2.begin(), w.d2.end(), w.small.begin());
-    kept = m;
+  if (kept < want || kept > want + 6) {
+    if (best_kept <= m) {
+      kept = detail::keepBelow(w.d2.data(), m, best_t, w.small.data());
+    } else {
+      std::copy(w.d2.begin(), w.d2.end(), w.small.begin());
+      kept = m;
+    }
   }
   float kth = 0.f;
   const double sum = detail::sumSqrtSmallest(w.small.data(), kept, want, &kth);
@@ -110,13 +112,13 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
     const float fx = px - (min_x_ + ci * cell_), fy = py - (min_y_ + cj * cell_),
                 fz = pz - (min_z_ + ck * cell_);
     const float home = std::max(0.f, std::min({fx, cell_ - fx, fy, cell_ - fy, fz, cell_ - fz}));
-    const float reach = ((r - 1) * cell_ + cell_ + home) * (1.0f - 1e-4f);
+    const float reach = (r * cell_ + home) * (1.0f - 1e-4f);
     if (kth > reach * reach) return false;
   }
   // PCL sums sqrt of the k + 1 nearest squared distances except the first (the query, 0),
   // in double; with fewer points it sums what exists and still divides by k.
   mean_dist_[q] = static_cast<float>(sum / k_);
-  w.guess = kth * 1.1f;
+  w.guess = kth;
   return true;
 }
 
@@ -140,12 +142,12 @@ void StatisticalOutlierRemoval::blockMeans(std::size_t cell_begin, std::size_t c
     const int ci = static_cast<int>(cell % nx_);
     const int cj = static_cast<int>((cell / nx_) % ny_);
     const int ck = static_cast<int>(cell / stride_z);
-    gather(ci, cj, ck, 1, w);  // shared by every query of this cell
+    gather(ci, cj, ck, kBlockRadius, w);  // shared by every query of this cell
     for (std::uint32_t s = qb; s < qe; ++s) {
       const std::uint32_t q = sorted_source_[s];
-      if (!meanFromBlock(q, ci, cj, ck, 1, w)) {
+      if (!meanFromBlock(q, ci, cj, ck, kBlockRadius, w)) {
         wide.guess = w.guess;
-        meanGrowing(q, 2, wide);
+        meanGrowing(q, 2 * kBlockRadius, wide);
         w.guess = wide.guess;
       }
     }
@@ -208,11 +210,11 @@ void StatisticalOutlierRemoval::filter(const Cloud& in, Cloud& out, int threads)
   for (std::size_t i = 0; i < samples; ++i) {
     w.guess = 0.f;
     meanGrowing(i * n / samples, 1, w);
-    radii.push_back(std::sqrt(w.guess / 1.1f));
+    radii.push_back(std::sqrt(w.guess));
   }
   std::nth_element(radii.begin(), radii.begin() + radii.size() * 7 / 8, radii.end());
   const double radius = radii[radii.size() * 7 / 8];
-  buildGrid(bounded(radius > 0 ? radius * 1.05 : extent));
+  buildGrid(bounded(radius > 0 ? radius * 1.05 / kBlockRadius : extent));
   const std::size_t cells = cell_start_.size() - 1;
   threads = std::max(1, std::min<int>(threads, static_cast<int>(n / 1024) + 1));
   if (threads == 1) {

@@ -36,6 +36,7 @@ class StatisticalOutlierRemoval {
     std::vector<float> cx, cy, cz, d2, small;
     float guess = 0.f;  // squared-distance threshold carried from the last query
   };
+  static constexpr int kBlockRadius = 1;  // cells around a query's cell searched first
   void buildGrid(double cell_m);
   void gather(int ci, int cj, int ck, int r, Scratch& w) const;
   bool meanFromBlock(std::size_t q, int ci, int cj, int ck, int r, Scratch& w);
