@@ -55,14 +55,14 @@ TEST(Env, ProgressStepAndSafetyTermsMatchHandComputation) {
     EXPECT_FLOAT_EQ(r.observation.state[3], 0.0f);
     x = nx;
   }
-  // Step 1 by hand: d0 = hypot(1.0, 0.6) - 0.25 = 0.91619, d1 = hypot(0.88, 0.6) - 0.25 =
-  // 0.81506: r_safety = -100 * 0.10113 = -10.113; r_goal = 200 * 0.12 = 24; r_step = -5.
+  // Step 1 by hand: d0 = hypot(1.0, 0.6) - 0.25 = 0.916190, d1 = hypot(0.88, 0.6) - 0.25 =
+  // 0.815082: r_safety = -100 * 0.101108 = -10.1108; r_goal = 200 * 0.12 = 24; r_step = -5.
   Env env2(fixedConfig(s));
   env2.reset(0);
   const StepResult r1 = env2.step(kForward);
   EXPECT_NEAR(r1.info.terms.goal, 24.0, 1e-9);
   EXPECT_NEAR(r1.info.terms.safety, -100.0 * ((std::sqrt(1.36) - 0.25) - (std::sqrt(0.88 * 0.88 + 0.36) - 0.25)), 1e-9);
-  EXPECT_NEAR(r1.reward, 24.0 - 10.1131 - 5.0, 1e-3);
+  EXPECT_NEAR(r1.reward, 24.0 - 10.1108 - 5.0, 1e-4);
 }
 
 TEST(Env, SafetyTermOnlyBelowThreshold) {
