@@ -31,7 +31,7 @@ namespace drqn::costmap {
 /// update() order: roll to the pose, clear (raytrace), mark (floor FREE, obstacles), and the
 /// footprint is drawn on the exported image. See docs/costmap.md for the clearing rules.
 ///
-/// Not thread-safe; copies are deep.
+/// Not thread-safe; copies are deep; a moved-from map may only be assigned to or destroyed.
 class LocalCostmap {
  public:
   /// Validates the configuration (throws Error). The map starts all UNKNOWN (plus footprint).
