@@ -7,6 +7,12 @@ drqn_module(rl SHARED
     tensor.cpp
     layers.cpp
     network.cpp
+    optim.cpp
+    serialize.cpp
+    observation.cpp
+    replay.cpp
+    policy.cpp
+    dqn_agent.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS OpenMP::OpenMP_CXX)
 

@@ -303,30 +303,38 @@ void Network<S>::blendFrom(const Network<S>& other, S tau) {
 }
 
 template <typename S>
-void Network<S>::forward(Workspace<S>& ws, int batch, const Matrix<S>* h0, const Matrix<S>* c0) const {
-  const int T = config_.unroll;
-  const Eigen::Index cols = static_cast<Eigen::Index>(T) * batch;
+void Network<S>::forward(const Matrix<S>& maps, const Matrix<S>& states, int batch, Workspace<S>& ws,
+                         const Matrix<S>* h0, const Matrix<S>* c0) const {
   if (batch < 1) throw ShapeError("Network::forward: batch must be >= 1");
-  if (ws.maps.rows() != inputShape().size() || ws.maps.cols() != cols)
-    throw ShapeError("Network::forward: maps are (" + std::to_string(ws.maps.rows()) + ", " +
-                     std::to_string(ws.maps.cols()) + "), expected (" + std::to_string(inputShape().size()) +
+  // T comes from the input (unroll for training windows; 1 when acting step by step with a
+  // carried state, or the burn-in length); a network without LSTM takes exactly one step.
+  const int T = static_cast<int>(maps.cols() / batch);
+  if (T < 1 || (config_.lstm_hidden == 0 && T != 1))
+    throw ShapeError("Network::forward: " + std::to_string(maps.cols()) + " input columns for batch " +
+                     std::to_string(batch) + (config_.lstm_hidden == 0 ? " (one step expected without LSTM)" : ""));
+  const Eigen::Index cols = static_cast<Eigen::Index>(T) * batch;
+  if (maps.rows() != inputShape().size() || maps.cols() != cols)
+    throw ShapeError("Network::forward: maps are (" + std::to_string(maps.rows()) + ", " +
+                     std::to_string(maps.cols()) + "), expected (" + std::to_string(inputShape().size()) +
                      ", " + std::to_string(cols) + ") for input " + inputShape().str() + ", " +
                      std::to_string(T) + " steps, batch " + std::to_string(batch));
-  if (config_.state_dim > 0 && (ws.states.rows() != config_.state_dim || ws.states.cols() != cols))
-    throw ShapeError("Network::forward: states are (" + std::to_string(ws.states.rows()) + ", " +
-                     std::to_string(ws.states.cols()) + "), expected (" + std::to_string(config_.state_dim) +
+  if (config_.state_dim > 0 && (states.rows() != config_.state_dim || states.cols() != cols))
+    throw ShapeError("Network::forward: states are (" + std::to_string(states.rows()) + ", " +
+                     std::to_string(states.cols()) + "), expected (" + std::to_string(config_.state_dim) +
                      ", " + std::to_string(cols) + ")");
   ws.batch = batch;
   ws.steps = T;
+  ws.in_maps = &maps;
+  ws.in_states = &states;
   const S slope = static_cast<S>(config_.leaky_slope);
   ws.conv.resize(convs_.size());
   for (std::size_t i = 0; i < convs_.size(); ++i) {
-    const Matrix<S>& in = i == 0 ? ws.maps : ws.conv[i - 1];
+    const Matrix<S>& in = i == 0 ? maps : ws.conv[i - 1];
     convs_[i].forward(in, ws.conv[i], ws.scratch);
     activate<S>(config_.activation, slope, ws.conv[i]);
   }
   if (config_.state_dim > 0) {
-    state_.forward(ws.states, ws.state_feat);
+    state_.forward(states, ws.state_feat);
     activate<S>(config_.activation, slope, ws.state_feat);
     TileAdd<S>::forward(ws.conv.back(), ws.state_feat, ws.fused);
   } else {
@@ -365,6 +373,7 @@ void Network<S>::backward(Workspace<S>& ws, const Matrix<S>& d_out, const Matrix
     throw ShapeError("Network::backward: output gradient is (" + std::to_string(d_out.rows()) + ", " +
                      std::to_string(d_out.cols()) + "), expected (" + std::to_string(config_.num_actions) +
                      ", " + std::to_string(B) + ")");
+  if (!ws.in_maps) throw ShapeError("Network::backward: no forward pass on this workspace");
   const S slope = static_cast<S>(config_.leaky_slope);
   const Matrix<S>& top = fc_.empty() ? ws.features : ws.fc.back();
   Matrix<S>* d_top = &ws.d_a;
@@ -400,14 +409,14 @@ void Network<S>::backward(Workspace<S>& ws, const Matrix<S>& d_out, const Matrix
   if (config_.state_dim > 0) {
     TileAdd<S>::backward(ws.d_fused, convs_.back().outputShape().channels, ws.d_state);
     activationBackward<S>(config_.activation, slope, ws.state_feat, ws.d_state);
-    state_.backward(ws.states, ws.d_state, nullptr);
+    state_.backward(*ws.in_states, ws.d_state, nullptr);
   }
   ws.d_conv.resize(convs_.size());
   Matrix<S>* d = &ws.d_fused;
   for (std::size_t i = convs_.size(); i-- > 0;) {
     activationBackward<S>(config_.activation, slope, ws.conv[i], *d);
     Matrix<S>* din = i == 0 ? nullptr : &ws.d_conv[i - 1];
-    convs_[i].backward(i == 0 ? ws.maps : ws.conv[i - 1], *d, din, ws.scratch);
+    convs_[i].backward(i == 0 ? *ws.in_maps : ws.conv[i - 1], *d, din, ws.scratch);
     d = din;
   }
 }

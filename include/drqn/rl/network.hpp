@@ -89,6 +89,8 @@ struct Workspace {
   Matrix<S> d_value, d_adv, d_a, d_b, d_lstm_h, d_fused, d_state;
   std::vector<Matrix<S>> d_conv;
   Scratch<S> scratch;
+  const Matrix<S>* in_maps = nullptr;    ///< inputs of the last forward (see Network::forward)
+  const Matrix<S>* in_states = nullptr;
   /// Resizes the inputs for B samples of T steps (no allocation when the size is unchanged).
   void resizeInput(int channels_hw, int state_dim, int steps_, int batch_);
 };
@@ -119,10 +121,17 @@ class Network {
   /// this ← (1 − tau)·this + tau·other (Polyak averaging), same architecture.
   void blendFrom(const Network<S>& other, S tau);
 
-  /// Forward pass over ws.maps / ws.states holding `batch` samples of T = config().unroll steps.
+  /// Forward pass over ws.maps / ws.states holding `batch` samples of T = maps.cols() / batch
+  /// steps (T = config().unroll for training windows; any T ≥ 1 with an LSTM, 1 without).
   /// h0, c0 (lstm_hidden, batch): initial LSTM state, or null for zeros. Results in ws.out
   /// (and ws.value for dueling / actor-critic). Throws ShapeError when the inputs' shapes differ.
-  void forward(Workspace<S>& ws, int batch, const Matrix<S>* h0 = nullptr, const Matrix<S>* c0 = nullptr) const;
+  void forward(Workspace<S>& ws, int batch, const Matrix<S>* h0 = nullptr, const Matrix<S>* c0 = nullptr) const {
+    forward(ws.maps, ws.states, batch, ws, h0, c0);
+  }
+  /// Same on inputs held elsewhere (maps (C·H·W, T·B), states (state_dim, T·B)), e.g. one input
+  /// evaluated by two networks. The inputs must outlive the matching backward() call.
+  void forward(const Matrix<S>& maps, const Matrix<S>& states, int batch, Workspace<S>& ws,
+               const Matrix<S>* h0 = nullptr, const Matrix<S>* c0 = nullptr) const;
   /// Backward pass of the last forward on `ws`: d_out (A, B) is the loss gradient w.r.t. ws.out,
   /// d_value (1, B) w.r.t. the critic value (actor-critic only, may be null). Accumulates into the
   /// parameters' gradients; writes the gradient w.r.t. the initial LSTM state if dh0/dc0 given.

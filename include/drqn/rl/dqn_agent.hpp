@@ -1,0 +1,116 @@
+/// @file Double (dueling) DQN / DRQN agent: online and target networks, ε-greedy acting,
+/// sequence replay, double-Q targets, checkpoints that resume exactly.
+#pragma once
+
+#include "drqn/rl/network.hpp"
+#include "drqn/rl/optim.hpp"
+#include "drqn/rl/policy.hpp"
+#include "drqn/rl/replay.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace drqn::rl {
+
+enum class LossKind { Huber, Mse };
+
+/// Agent hyper-parameters; defaults are Table 1 of the paper where it gives them.
+struct DqnConfig {
+  NetworkConfig network = drqnConfig();
+  OptimizerConfig optimizer;     ///< Adam, lr 1e-3
+  double gamma = 0.97;
+  int batch_size = 1024;
+  std::size_t replay_capacity = 200000;
+  int target_period = 500;       ///< updates between target copies (the authors' code), when tau == 0
+  double tau = 0.0;              ///< > 0: Polyak update target ← (1−τ)·target + τ·online after every update
+  double epsilon_start = 1.0;
+  double epsilon_end = 0.1;
+  std::int64_t epsilon_decay_steps = 100000;  ///< env steps of the linear 1 → 0.1 schedule
+  bool double_q = true;          ///< a* from the online network, its value from the target
+  LossKind loss = LossKind::Huber;
+  double huber_delta = 1.0;
+  double grad_clip = 10.0;       ///< global gradient-norm clip; 0 disables
+  /// R2D2 option (LSTM networks only): act with the LSTM state carried through the episode,
+  /// store it in the replay, and start every training window from the stored state after
+  /// `burn_in` steps run without gradient. false: the paper's zero-state windows.
+  bool stored_state = false;
+  int burn_in = 0;
+  std::uint64_t seed = 0;
+  /// Throws ConfigError naming the first bad value.
+  void validate() const;
+};
+
+/// Diagnostics of one update.
+struct UpdateStats {
+  double loss = 0;
+  double grad_norm = 0;  ///< before clipping
+  double mean_q = 0;     ///< mean Q(s, a) of the sampled actions
+};
+
+/// The learning agent. Typical loop (the driver's):
+///   agent.beginEpisode(f0);
+///   while (!done) { a = agent.act(); … env.step(a) …; agent.observe(a, r, terminal, f1); }
+///   for (k …) agent.update();            // when agent.canUpdate()
+class DqnAgent {
+ public:
+  explicit DqnAgent(const DqnConfig& config);
+  const DqnConfig& config() const { return config_; }
+
+  /// Starts an episode with its first frame. Throws ObservationError for a wrong-size frame.
+  void beginEpisode(const Frame& first);
+  /// ε-greedy action on the current history (explore = false: greedy, counts no step).
+  /// Each exploring call counts one environment step for the ε schedule.
+  int act(bool explore = true);
+  /// Records the transition (last frame, action, reward, terminal flag, next frame) in the
+  /// replay and pushes the next frame into the history. terminal: success or collision (no
+  /// bootstrap); a timeout is not terminal — start the next episode with beginEpisode().
+  void observe(int action, float reward, bool terminal, const Frame& next);
+  /// True once the replay holds at least batch_size frames.
+  bool canUpdate() const;
+  /// One gradient step on a sampled minibatch. Throws Error if the replay is empty.
+  UpdateStats update();
+
+  /// Current exploration rate.
+  double epsilon() const;
+  std::int64_t envSteps() const { return env_steps_; }
+  std::int64_t updates() const { return updates_; }
+  std::int64_t episodes() const { return episodes_; }
+  const Network<float>& online() const { return online_; }
+  const Network<float>& target() const { return target_; }
+  Network<float>& online() { return online_; }
+  const SequenceReplay& replay() const { return replay_; }
+  /// Q-values (A, 1) of the last act().
+  const Matrix<float>& lastQ() const { return sel_.output(); }
+
+  /// Double-DQN targets y_i = r_i + γ(1 − terminal_i)·q_target(i, argmax_a q_online(i, a))
+  /// (or max_a q_target without double_q). q_*: (A, B).
+  static void targets(const Matrix<float>& q_online_next, const Matrix<float>& q_target_next,
+                      const std::vector<TransitionRef>& batch, double gamma, bool double_q, Vector<float>& y);
+
+  /// Writes the online network as a model file.
+  void saveModel(const std::string& path) const;
+  /// Writes networks, optimizer state, counters, generator states and (optionally) the replay.
+  void saveCheckpoint(const std::string& path, bool include_replay = true) const;
+  /// Restores saveCheckpoint(). The agent must have been built with the same config; throws
+  /// FormatError when the file does not match it. Without the replay in the file, the replay
+  /// restarts empty.
+  void loadCheckpoint(const std::string& path);
+
+ private:
+  void fillWindows(Workspace<float>& ws, int shift, int first_step, int steps);
+  void burnIn(const Network<float>& net, int shift, Matrix<float>& h, Matrix<float>& c);
+  DqnConfig config_;
+  Network<float> online_, target_;
+  Optimizer opt_;
+  SequenceReplay replay_;
+  ActionSelector sel_;
+  Rng rng_;
+  std::int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
+  std::vector<TransitionRef> batch_;
+  Workspace<float> ws_cur_, ws_next_, ws_tgt_, ws_burn_;
+  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_;
+  Vector<float> y_, pred_, grad_;
+};
+
+}  // namespace drqn::rl

@@ -1,0 +1,99 @@
+/// @file Episode replay for recurrent agents: compact uint8 frames, windows of consecutive steps
+/// that never cross an episode boundary, optional stored LSTM state for R2D2-style burn-in.
+#pragma once
+
+#include "drqn/rl/observation.hpp"
+#include "drqn/rl/serialize.hpp"
+#include "drqn/rl/tensor.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace drqn::rl {
+
+struct ReplayConfig {
+  std::size_t capacity = 200000;  ///< frames (≈ steps) kept; the oldest are overwritten
+  int map_height = 60;
+  int map_width = 60;
+  int state_dim = 4;
+  int history = 3;     ///< frames one sample needs, NetworkConfig::historyFrames()
+  int burn_in = 0;     ///< extra frames before the window (R2D2 burn-in)
+  int lstm_hidden = 0; ///< > 0: store the LSTM state (h, c) before each frame (R2D2 stored state)
+  std::uint64_t seed = 0;
+};
+
+/// A sampled transition: frame g (global index) → g + 1 with its action, reward and flag.
+struct TransitionRef {
+  std::uint64_t index = 0;
+  int action = 0;
+  float reward = 0;
+  bool terminal = false;  ///< episode ended in a terminal state (no bootstrap); timeouts are not
+};
+
+/// Ring buffer of frames. Each frame holds its map (uint8), state, the transition taken from it
+/// (action, reward, terminal) once the next frame arrives, and the global index of its episode's
+/// first frame. A window for transition g uses frames g−history+1 … g (and g−history+2 … g+1 for
+/// the next state), indices below the episode's first frame clamped to it (the first frame
+/// repeated, as FrameHistory does at the start of an episode), so a window never crosses an
+/// episode boundary. Transitions whose frames were partly evicted are never sampled.
+class SequenceReplay {
+ public:
+  /// Allocates the whole capacity up front (memoryBytes() is then exact).
+  explicit SequenceReplay(const ReplayConfig& config);
+  const ReplayConfig& config() const { return config_; }
+
+  /// Starts an episode with its first frame; h/c: LSTM state before it (lstm_hidden floats
+  /// each) when the config stores states, else null. Throws ObservationError for a bad frame.
+  void beginEpisode(const Frame& first, const float* h = nullptr, const float* c = nullptr);
+  /// Records the transition from the latest frame (action, reward, terminal) and the frame it
+  /// led to. Throws Error when no episode was begun or the last one ended terminal.
+  void append(int action, float reward, bool terminal, const Frame& next, const float* h = nullptr,
+              const float* c = nullptr);
+
+  /// Frames currently stored.
+  std::size_t size() const { return size_; }
+  /// Total frames ever stored (the next frame's global index).
+  std::uint64_t totalFrames() const { return next_; }
+  /// True when transition g can be sampled (recorded, all its window frames still stored).
+  bool valid(std::uint64_t g) const;
+  /// Bytes held by the buffers (maps, states, transitions, stored LSTM states).
+  std::size_t memoryBytes() const;
+
+  /// Draws `batch` valid transitions uniformly with replacement, with the replay's own seeded
+  /// generator (deterministic per seed and call sequence). Throws Error when none is valid.
+  void sample(std::size_t batch, std::vector<TransitionRef>& out);
+
+  /// Global index of frame j (0 = oldest) of the window of `frames` frames ending at frame g,
+  /// clamped to g's episode start.
+  std::uint64_t windowFrame(std::uint64_t g, int frames, int j) const;
+  std::uint64_t episodeStart(std::uint64_t g) const;
+  const std::uint8_t* map(std::uint64_t g) const;
+  const float* state(std::uint64_t g) const;
+  /// Stored LSTM state before frame g (lstm_hidden floats), or null when states are not stored.
+  const float* storedH(std::uint64_t g) const;
+  const float* storedC(std::uint64_t g) const;
+
+  /// Appends the stored frames and counters (for checkpoints) as tensors named "replay.*".
+  void save(std::vector<TensorRecord>& out) const;
+  /// Restores save(); throws FormatError when the tensors do not fit this config.
+  void load(const Container& c);
+
+ private:
+  std::size_t slot(std::uint64_t g) const { return static_cast<std::size_t>(g % config_.capacity); }
+  void push(const Frame& f, const float* h, const float* c, std::uint64_t episode_start);
+  ReplayConfig config_;
+  std::size_t hw_;
+  std::vector<std::uint8_t> maps_;
+  std::vector<float> states_, rnn_;
+  std::vector<std::int32_t> actions_;
+  std::vector<float> rewards_;
+  std::vector<std::uint8_t> flags_;  // bit 0: transition recorded, bit 1: terminal
+  std::vector<std::uint64_t> starts_;
+  std::uint64_t next_ = 0;
+  std::size_t size_ = 0;
+  bool open_ = false;  // an episode is running and may be appended to
+  std::uint64_t current_start_ = 0;
+  Rng rng_;
+};
+
+}  // namespace drqn::rl

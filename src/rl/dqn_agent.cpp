@@ -1,0 +1,251 @@
+/// @file Double DQN / DRQN agent.
+#include "drqn/rl/dqn_agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace drqn::rl {
+
+void DqnConfig::validate() const {
+  network.validate();
+  if (network.kind != NetworkKind::QNetwork) throw ConfigError("DqnConfig: network must be a Q-network");
+  if (!(gamma >= 0 && gamma <= 1)) throw ConfigError("DqnConfig: gamma must be in [0, 1], got " + std::to_string(gamma));
+  if (batch_size < 1) throw ConfigError("DqnConfig: batch_size must be >= 1");
+  if (target_period < 1) throw ConfigError("DqnConfig: target_period must be >= 1");
+  if (!(tau >= 0 && tau <= 1)) throw ConfigError("DqnConfig: tau must be in [0, 1]");
+  if (!(epsilon_start >= 0 && epsilon_start <= 1 && epsilon_end >= 0 && epsilon_end <= 1))
+    throw ConfigError("DqnConfig: epsilon values must be in [0, 1]");
+  if (epsilon_decay_steps < 1) throw ConfigError("DqnConfig: epsilon_decay_steps must be >= 1");
+  if (!(huber_delta > 0)) throw ConfigError("DqnConfig: huber_delta must be > 0");
+  if (grad_clip < 0) throw ConfigError("DqnConfig: grad_clip must be >= 0");
+  if (burn_in < 0) throw ConfigError("DqnConfig: burn_in must be >= 0");
+  if ((stored_state || burn_in > 0) && network.lstm_hidden == 0)
+    throw ConfigError("DqnConfig: stored_state / burn_in need an LSTM network");
+  if (burn_in > 0 && !stored_state) throw ConfigError("DqnConfig: burn_in needs stored_state");
+}
+
+namespace {
+ReplayConfig replayConfigOf(const DqnConfig& c) {
+  c.validate();
+  ReplayConfig r;
+  r.capacity = c.replay_capacity;
+  r.map_height = c.network.map_height;
+  r.map_width = c.network.map_width;
+  r.state_dim = c.network.state_dim;
+  r.history = c.network.historyFrames();
+  r.burn_in = c.burn_in;
+  r.lstm_hidden = c.stored_state ? c.network.lstm_hidden : 0;
+  r.seed = c.seed ^ 0x5EEDF00DULL;
+  return r;
+}
+}  // namespace
+
+DqnAgent::DqnAgent(const DqnConfig& config)
+    : config_(config),
+      online_(config.network, config.seed),
+      target_(online_),
+      opt_(config.optimizer),
+      replay_(replayConfigOf(config)),
+      sel_(config.network, config.stored_state),
+      rng_(config.seed ^ 0xAC7105EEDULL) {}
+
+double DqnAgent::epsilon() const {
+  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(config_.epsilon_decay_steps));
+  return config_.epsilon_start + (config_.epsilon_end - config_.epsilon_start) * f;
+}
+
+void DqnAgent::beginEpisode(const Frame& first) {
+  sel_.reset(first);
+  replay_.beginEpisode(first, config_.stored_state ? sel_.stateH().data() : nullptr,
+                       config_.stored_state ? sel_.stateC().data() : nullptr);
+  ++episodes_;
+}
+
+int DqnAgent::act(bool explore) {
+  if (explore) {
+    const double eps = epsilon();
+    ++env_steps_;
+    if (rng_.uniform() < eps) return static_cast<int>(rng_.uniformInt(static_cast<std::uint64_t>(config_.network.num_actions)));
+  }
+  return sel_.greedy(online_);
+}
+
+void DqnAgent::observe(int action, float reward, bool terminal, const Frame& next) {
+  if (action < 0 || action >= config_.network.num_actions)
+    throw Error("DqnAgent::observe: action " + std::to_string(action) + " out of range [0, " +
+                std::to_string(config_.network.num_actions) + ")");
+  if (!std::isfinite(reward)) throw Error("DqnAgent::observe: reward is not finite");
+  sel_.push(next, online_);
+  replay_.append(action, reward, terminal, next, config_.stored_state ? sel_.stateH().data() : nullptr,
+                 config_.stored_state ? sel_.stateC().data() : nullptr);
+}
+
+bool DqnAgent::canUpdate() const { return replay_.size() >= static_cast<std::size_t>(config_.batch_size); }
+
+void DqnAgent::fillWindows(Workspace<float>& ws, int shift, int first_step, int steps) {
+  const NetworkConfig& n = config_.network;
+  const int B = static_cast<int>(batch_.size());
+  const int total = n.historyFrames() + (config_.stored_state ? config_.burn_in : 0);
+  ws.resizeInput(n.frames_per_step * n.map_height * n.map_width, n.state_dim, steps, B);
+#pragma omp parallel for num_threads(threads()) schedule(static) if (B >= 64)
+  for (int b = 0; b < B; ++b) {
+    const std::uint64_t g = batch_[static_cast<std::size_t>(b)].index + static_cast<std::uint64_t>(shift);
+    fillSample<float>(
+        n, steps, B, b, [&](int j) { return replay_.map(replay_.windowFrame(g, total, first_step + j)); },
+        [&](int j) { return replay_.state(replay_.windowFrame(g, total, first_step + j)); }, ws);
+  }
+}
+
+void DqnAgent::burnIn(const Network<float>& net, int shift, Matrix<float>& h, Matrix<float>& c) {
+  const int B = static_cast<int>(batch_.size());
+  const int H = config_.network.lstm_hidden;
+  const int total = config_.network.historyFrames() + config_.burn_in;
+  h.resize(H, B);
+  c.resize(H, B);
+  for (int b = 0; b < B; ++b) {
+    const std::uint64_t g = batch_[static_cast<std::size_t>(b)].index + static_cast<std::uint64_t>(shift);
+    const std::uint64_t f0 = replay_.windowFrame(g, total, 0);
+    h.col(b) = Eigen::Map<const Vector<float>>(replay_.storedH(f0), H);
+    c.col(b) = Eigen::Map<const Vector<float>>(replay_.storedC(f0), H);
+  }
+  if (config_.burn_in > 0) {
+    fillWindows(ws_burn_, shift, 0, config_.burn_in);
+    net.forward(ws_burn_, B, &h, &c);
+    net.finalState(ws_burn_, h, c);
+  }
+}
+
+void DqnAgent::targets(const Matrix<float>& q_online_next, const Matrix<float>& q_target_next,
+                       const std::vector<TransitionRef>& batch, double gamma, bool double_q, Vector<float>& y) {
+  const Eigen::Index B = static_cast<Eigen::Index>(batch.size());
+  y.resize(B);
+  for (Eigen::Index b = 0; b < B; ++b) {
+    const TransitionRef& t = batch[static_cast<std::size_t>(b)];
+    double next = 0;
+    if (!t.terminal) {
+      if (double_q) {
+        Eigen::Index a = 0;
+        q_online_next.col(b).maxCoeff(&a);
+        next = q_target_next(a, b);
+      } else {
+        next = q_target_next.col(b).maxCoeff();
+      }
+    }
+    y(b) = static_cast<float>(t.reward + gamma * next);
+  }
+}
+
+UpdateStats DqnAgent::update() {
+  const int B = config_.batch_size, T = config_.network.unroll;
+  replay_.sample(static_cast<std::size_t>(B), batch_);
+  const bool stored = config_.stored_state;
+  const int first = stored ? config_.burn_in : 0;
+
+  // online network on the windows ending at the sampled frames (with gradient)
+  if (stored) burnIn(online_, 0, h0_, c0_);
+  fillWindows(ws_cur_, 0, first, T);
+  online_.forward(ws_cur_, B, stored ? &h0_ : nullptr, stored ? &c0_ : nullptr);
+
+  // online (argmax) and target (value) networks on the windows ending one frame later
+  fillWindows(ws_next_, 1, first, T);
+  if (stored) {
+    burnIn(target_, 1, h0t_, c0t_);
+    target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_, &h0t_, &c0t_);
+    if (config_.double_q) {
+      burnIn(online_, 1, h0n_, c0n_);
+      online_.forward(ws_next_, B, &h0n_, &c0n_);
+    }
+  } else {
+    target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_);
+    if (config_.double_q) online_.forward(ws_next_, B);
+  }
+  targets(config_.double_q ? ws_next_.out : ws_tgt_.out, ws_tgt_.out, batch_, config_.gamma, config_.double_q, y_);
+
+  pred_.resize(B);
+  for (int b = 0; b < B; ++b) pred_(b) = ws_cur_.out(batch_[static_cast<std::size_t>(b)].action, b);
+  UpdateStats st;
+  st.mean_q = pred_.cast<double>().mean();
+  st.loss = config_.loss == LossKind::Huber
+                ? huberLoss<float>(pred_, y_, static_cast<float>(config_.huber_delta), grad_)
+                : mseLoss<float>(pred_, y_, grad_);
+  dq_.setZero(config_.network.num_actions, B);
+  for (int b = 0; b < B; ++b) dq_(batch_[static_cast<std::size_t>(b)].action, b) = grad_(b);
+  online_.zeroGrad();
+  online_.backward(ws_cur_, dq_);
+  const auto params = online_.parameters();
+  st.grad_norm = config_.grad_clip > 0 ? clipGradNorm(params, config_.grad_clip) : gradNorm(params);
+  opt_.step(params);
+  ++updates_;
+  if (config_.tau > 0)
+    target_.blendFrom(online_, static_cast<float>(config_.tau));
+  else if (updates_ % config_.target_period == 0)
+    target_.copyParametersFrom(online_);
+  return st;
+}
+
+void DqnAgent::saveModel(const std::string& path) const {
+  std::ostringstream meta;
+  meta << "agent=dqn\nupdates=" << updates_ << "\nenv_steps=" << env_steps_ << "\nstored_state=" << (config_.stored_state ? 1 : 0) << "\n";
+  rl::saveModel(online_, path, meta.str());
+}
+
+void DqnAgent::saveCheckpoint(const std::string& path, bool include_replay) const {
+  Container c;
+  c.kind = FileKind::Checkpoint;
+  c.architecture = online_.config().toText();
+  std::ostringstream meta;
+  const auto rs = rng_.state();
+  meta << "agent=dqn\nenv_steps=" << env_steps_ << "\nupdates=" << updates_ << "\nepisodes=" << episodes_
+       << "\noptimizer_steps=" << opt_.steps() << "\nrng=" << rs[0] << "," << rs[1] << "," << rs[2] << "," << rs[3]
+       << "\nreplay=" << (include_replay ? 1 : 0) << "\nreplay_capacity=" << config_.replay_capacity
+       << "\nstored_state=" << (config_.stored_state ? 1 : 0) << "\nburn_in=" << config_.burn_in << "\n";
+  c.metadata = meta.str();
+  appendParameters(online_, "online.", c.tensors);
+  appendParameters(target_, "target.", c.tensors);
+  auto params = const_cast<Network<float>&>(online_).parameters();
+  for (auto& t : opt_.state(params)) c.tensors.push_back(toTensor("optimizer." + t.name, t.value));
+  if (include_replay) replay_.save(c.tensors);
+  writeContainer(path, c);
+}
+
+void DqnAgent::loadCheckpoint(const std::string& path) {
+  const Container c = readContainer(path, FileKind::Checkpoint);
+  if (c.architecture != online_.config().toText())
+    throw FormatError(path + ": checkpoint architecture differs from the agent's network");
+  const auto kv = parseKeyValues(c.metadata);
+  try {
+    if (requireKey(kv, "agent") != "dqn") throw FormatError("not a DQN checkpoint");
+    if (std::stoi(requireKey(kv, "stored_state")) != (config_.stored_state ? 1 : 0) ||
+        std::stoi(requireKey(kv, "burn_in")) != config_.burn_in)
+      throw FormatError("checkpoint recurrent mode differs from the agent's config");
+    loadParameters(c, "online.", online_);
+    loadParameters(c, "target.", target_);
+    std::vector<Optimizer::NamedTensor> st;
+    for (const auto& t : c.tensors)
+      if (t.name.rfind("optimizer.", 0) == 0)
+        st.push_back({t.name.substr(10), fromTensor(t, static_cast<Eigen::Index>(t.shape.at(0)),
+                                                    static_cast<Eigen::Index>(t.shape.at(1)))});
+    opt_.setState(online_.parameters(), st, std::stoll(requireKey(kv, "optimizer_steps")));
+    env_steps_ = std::stoll(requireKey(kv, "env_steps"));
+    updates_ = std::stoll(requireKey(kv, "updates"));
+    episodes_ = std::stoll(requireKey(kv, "episodes"));
+    std::array<std::uint64_t, 4> rs{};
+    std::istringstream r(requireKey(kv, "rng"));
+    char comma;
+    r >> rs[0] >> comma >> rs[1] >> comma >> rs[2] >> comma >> rs[3];
+    if (!r) throw FormatError("bad rng state");
+    rng_.setState(rs);
+    if (requireKey(kv, "replay") == "1") {
+      replay_.load(c);
+    } else {
+      replay_ = SequenceReplay(replay_.config());
+    }
+  } catch (const FormatError& e) {
+    throw FormatError(path + ": " + e.what());
+  } catch (const std::logic_error& e) {  // std::stoi / stoll / at
+    throw FormatError(path + ": bad checkpoint metadata (" + e.what() + ")");
+  }
+}
+
+}  // namespace drqn::rl
