@@ -153,7 +153,6 @@ void RaycastCamera::render(const World& world, const Pose2D& robot, Rng& rng,
   for (const Primitive& p : world.primitives()) {
     const auto b = p.footprintBounds();
     double zmin = kInf, zmax = -kInf, umin = kInf, umax = -kInf, vmin = kInf, vmax = -kInf;
-    bool behind = false;
     // Corners of the oriented box (tight) or of the cylinder's bounding square.
     double cxs[4], cys[4];
     if (p.shape == Primitive::Shape::Box) {
@@ -170,30 +169,46 @@ void RaycastCamera::render(const World& world, const Pose2D& robot, Rng& rng,
       cxs[2] = b[2]; cys[2] = b[3];
       cxs[3] = b[0]; cys[3] = b[3];
     }
+    // Project the part of the bounding box in front of the camera: the corners with z > eps
+    // and the points where the box's edges cross the plane z = eps.
+    constexpr double kNear = 1e-3;
+    Eigen::Vector3d pc[8];
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3d pw(cxs[k & 3], cys[k & 3], (k < 4) ? p.z_min_m : p.z_max_m);
-      const Eigen::Vector3d pc = Rt * (pw - o);
-      zmin = std::min(zmin, pc.z());
-      zmax = std::max(zmax, pc.z());
-      if (pc.z() <= 1e-3) {
-        behind = true;
-      } else {
-        const double u = fx * pc.x() / pc.z() + cx, v = fy * pc.y() / pc.z() + cy;
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
+      pc[k] = Rt * (pw - o);
+      zmin = std::min(zmin, pc[k].z());
+      zmax = std::max(zmax, pc[k].z());
+    }
+    auto extend = [&](const Eigen::Vector3d& q) {
+      const double u = fx * q.x() / q.z() + cx, v = fy * q.y() / q.z() + cy;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    };
+    for (int k = 0; k < 8; ++k) {
+      if (pc[k].z() > kNear) extend(pc[k]);
+    }
+    if (zmin <= kNear && zmax > kNear) {
+      // Edges: bottom ring, top ring, verticals (corner k and k+4).
+      static const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                       {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+      for (const auto& e : edges) {
+        const Eigen::Vector3d& a0 = pc[e[0]];
+        const Eigen::Vector3d& a1 = pc[e[1]];
+        if ((a0.z() > kNear) == (a1.z() > kNear)) continue;
+        const double f = (kNear - a0.z()) / (a1.z() - a0.z());
+        Eigen::Vector3d q = a0 + f * (a1 - a0);
+        q.z() = kNear;
+        extend(q);
       }
     }
     if (zmax <= 0.0 || zmin > t_max) continue;
-    int u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
-    if (!behind) {
-      if (umax < -margin || umin > W - 1 + margin || vmax < -margin || vmin > H - 1 + margin) continue;
-      u0 = std::max(0, static_cast<int>(std::floor(umin)) - margin);
-      u1 = std::min(W - 1, static_cast<int>(std::ceil(umax)) + margin);
-      v0 = std::max(0, static_cast<int>(std::floor(vmin)) - margin);
-      v1 = std::min(H - 1, static_cast<int>(std::ceil(vmax)) + margin);
-    }
+    if (umax < -margin || umin > W - 1 + margin || vmax < -margin || vmin > H - 1 + margin) continue;
+    const int u0 = static_cast<int>(std::max(0.0, std::floor(umin) - margin));
+    const int u1 = static_cast<int>(std::min(W - 1.0, std::ceil(umax) + margin));
+    const int v0 = static_cast<int>(std::max(0.0, std::floor(vmin) - margin));
+    const int v1 = static_cast<int>(std::min(H - 1.0, std::ceil(vmax) + margin));
     const bool is_box = p.shape == Primitive::Shape::Box;
     const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
     for (int v = v0; v <= v1; ++v) {

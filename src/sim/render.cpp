@@ -18,11 +18,13 @@ constexpr double kMaxColourHeight = 1.5;
 
 // Height to colour: yellow (0) -> green -> teal -> dark blue (1.5 m and above). BGR.
 cv::Scalar heightColour(double h) {
-  const double t = std::clamp(h / kMaxColourHeight, 0.0, 1.0);
-  static const double stops[4][3] = {{40, 215, 250}, {60, 190, 90}, {150, 150, 30}, {120, 40, 20}};
-  const double f = t * 3.0;
-  const int k = std::min(2, static_cast<int>(f));
-  const double u = f - k;
+  // Stops at 0, 0.4, 0.8 and 1.5 m: steps yellow, chairs green, tables and desks teal.
+  static const double at[4] = {0.0, 0.4, 0.8, kMaxColourHeight};
+  static const double stops[4][3] = {{40, 215, 250}, {70, 195, 90}, {160, 150, 20}, {120, 40, 20}};
+  const double hc = std::clamp(h, 0.0, kMaxColourHeight);
+  int k = 0;
+  while (k < 2 && hc > at[k + 1]) ++k;
+  const double u = (hc - at[k]) / (at[k + 1] - at[k]);
   return cv::Scalar(stops[k][0] + u * (stops[k + 1][0] - stops[k][0]),
                     stops[k][1] + u * (stops[k + 1][1] - stops[k][1]),
                     stops[k][2] + u * (stops[k + 1][2] - stops[k][2]));

@@ -239,3 +239,23 @@ TEST(World, MovingObstacleFollowsItsLoop) {
   EXPECT_FALSE(w.collides({1.0, 2.0, 0.0}));
   EXPECT_TRUE(w.collides({0.3, 2.0, 0.0}));
 }
+
+TEST(Rng, NormalDeviatesHaveUnitMomentsAndTails) {
+  Rng rng(2024);
+  const int n = 400000;
+  double s1 = 0.0, s2 = 0.0, s4 = 0.0;
+  int beyond2 = 0, beyond35 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.normal();
+    s1 += x;
+    s2 += x * x;
+    s4 += x * x * x * x;
+    beyond2 += std::abs(x) > 2.0;
+    beyond35 += std::abs(x) > 3.5;
+  }
+  EXPECT_NEAR(s1 / n, 0.0, 0.01);
+  EXPECT_NEAR(s2 / n, 1.0, 0.01);
+  EXPECT_NEAR(s4 / n, 3.0, 0.06);
+  EXPECT_NEAR(static_cast<double>(beyond2) / n, 0.0455, 0.002);      // P(|x| > 2)
+  EXPECT_NEAR(static_cast<double>(beyond35) / n, 4.65e-4, 1.5e-4);   // the ziggurat's tail
+}

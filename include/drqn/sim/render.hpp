@@ -25,8 +25,8 @@ struct TopViewOptions {
 };
 
 /// Top view, CV_8UC3 BGR, x to the right and y up: the floor light, the walls dark grey,
-/// every primitive filled with a colour for its top height (yellow = low steps, through green,
-/// to dark blue = 1.5 m and higher) and outlined, so legs and feet under table tops stay
+/// every primitive filled with a colour for its top height (yellow = low steps, green = 0.4 m
+/// seats, teal = 0.8 m table tops, dark blue = 1.5 m and higher) and outlined, so legs and feet under table tops stay
 /// visible; a 1 m grid; the start as a green dot with a heading tick, the goal as a red dot
 /// inside its 0.3 m arrival circle; the trajectory as purple arrows; camera frustums
 /// (horizontal field of view between the valid ranges) as translucent blue wedges.

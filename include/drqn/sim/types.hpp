@@ -46,15 +46,13 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Uniform integer in [lo, hi] (inclusive).
   int uniformInt(int lo, int hi);
-  /// Standard normal deviate (Box-Muller, both values used).
+  /// Standard normal deviate (ziggurat method).
   double normal();
   /// True with probability p.
   bool bernoulli(double p) { return uniform() < p; }
 
  private:
   std::uint64_t s_[4] = {0, 0, 0, 0};
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace drqn::sim
