@@ -47,7 +47,7 @@ install(TARGETS drqn_pcl_deps EXPORT drqnTargets)
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/drqn/version.hpp @ONLY)
 
 # ---- modules: one target each, one folder each ------------------------------------------------
-set(DRQN_MODULES pointcloud costmap rl sim)
+set(DRQN_MODULES pointcloud costmap rl sim nav)
 set(DRQN_ENABLE_MODULES "${DRQN_MODULES}" CACHE STRING
     "Modules to build (a subset speeds up work on one module; dependants need their deps)")
 foreach(module IN LISTS DRQN_ENABLE_MODULES)

@@ -1,0 +1,168 @@
+// drqn-eval: evaluates a trained model (or a built-in policy) on seeded episodes of the
+// random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
+#include "drqn/nav/evaluate.hpp"
+#include "drqn/sim/render.hpp"
+#include "drqn/version.hpp"
+
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace drqn;
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  const fs::path tmp = target.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f) throw nav::Error(path + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw nav::Error(path + ": cannot write (" + ec.message() + ")");
+  }
+}
+
+struct Target {
+  std::string label;
+  sim::EnvConfig env;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"drqn-eval: greedy evaluation over seeded episodes (seeds SEED ... SEED+N-1),\n"
+               "printing SR (success rate), ER (expected return), RT (reach time of the\n"
+               "successful episodes) and AAVC (average angular velocity change)."};
+  app.set_version_flag("--version", DRQN_VERSION_STRING);
+  std::string model_path, policy_name = "model", config_path, json_path, traj_dir;
+  std::vector<std::string> scenarios;
+  int episodes = 200, threads = 2, level = -1, max_successes = 5;
+  std::uint64_t seed = 0;
+  bool no_noise = false, quiet = false;
+  app.add_option("--model", model_path, "model file (docs/model-format.md)");
+  app.add_option("--policy", policy_name, "model | greedy (straight to the goal, blind)")
+      ->check(CLI::IsMember({"model", "greedy"}))
+      ->capture_default_str();
+  app.add_option("--scenario", scenarios, "random | office | coffee | all | FILE.yaml (repeatable)")
+      ->required();
+  app.add_option("--episodes", episodes, "episodes per scenario")->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of the first episode")->capture_default_str();
+  app.add_option("--level", level, "random family's curriculum level (default: the final one)");
+  app.add_option("--config", config_path, "environment YAML (the 'env' map of a training config, "
+                 "or a file holding one); default: DESIGN.md's values");
+  app.add_option("--threads", threads, "worker threads")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--json", json_path, "write the metrics as JSON here");
+  app.add_option("--trajectories", traj_dir, "write top views of the first successes and every failure here");
+  app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
+      ->capture_default_str();
+  app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
+  app.add_flag("--quiet", quiet, "no progress line");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    sim::EnvConfig base;
+    if (!config_path.empty()) {
+      if (!fs::exists(config_path)) throw nav::Error(config_path + ": no such file");
+      YAML::Node root = YAML::LoadFile(config_path);
+      const YAML::Node env_node = root["env"] ? root["env"] : root;
+      base = sim::EnvConfig::fromYaml(env_node, fs::path(config_path).parent_path().string());
+    }
+    if (no_noise) base.noise.enabled = false;
+    std::unique_ptr<nav::Policy> policy;
+    if (policy_name == "greedy") {
+      if (!model_path.empty()) throw nav::Error("--model and --policy greedy exclude each other");
+      policy = std::make_unique<nav::GreedyGoalPolicy>();
+    } else {
+      if (model_path.empty()) throw nav::Error("give --model FILE (or --policy greedy)");
+      policy = std::make_unique<nav::ModelPolicy>(nav::ModelPolicy::load(model_path));
+    }
+
+    std::vector<Target> targets;
+    for (const auto& s : scenarios) {
+      std::vector<std::string> names = s == "all" ? std::vector<std::string>{"random", "office", "coffee"}
+                                                  : std::vector<std::string>{s};
+      for (const auto& name : names) {
+        Target t{name, base};
+        if (name == "random" || name == "office" || name == "coffee") {
+          t.env.scenario.family = sim::parseFamily(name);
+          t.env.scenario.fixed.reset();
+          if (t.env.scenario.family == sim::Family::Random) {
+            t.env.scenario.level = level >= 0 ? level : t.env.scenario.random.finalLevel();
+          }
+        } else {
+          t.env.scenario.fixed = sim::loadScenario(name);
+          t.label = fs::path(name).stem().string();
+        }
+        t.env.validate();
+        if (auto* m = dynamic_cast<nav::ModelPolicy*>(policy.get())) m->checkCompatible(t.env);
+        targets.push_back(std::move(t));
+      }
+    }
+    if (!traj_dir.empty()) fs::create_directories(traj_dir);
+
+    std::vector<nav::Metrics> all;
+    const bool tty = !quiet && ::isatty(2);
+    for (const auto& t : targets) {
+      nav::EvalOptions opt;
+      opt.episodes = episodes;
+      opt.first_seed = seed;
+      opt.threads = threads;
+      if (!quiet) {
+        opt.progress = [&](int done, int total) {
+          if (tty) {
+            std::fprintf(stderr, "\r%-10s %4d/%d episodes", t.label.c_str(), done, total);
+            if (done == total) std::fprintf(stderr, "\n");
+          } else if (done == total || done % 50 == 0) {
+            std::fprintf(stderr, "%s: %d/%d episodes\n", t.label.c_str(), done, total);
+          }
+        };
+      }
+      const auto results = nav::runEpisodes(t.env, *policy, opt);
+      all.push_back(nav::summarize(t.label, results));
+      if (!traj_dir.empty()) {
+        int drawn = 0;
+        for (const auto& r : results) {
+          if (r.success && drawn >= max_successes) continue;
+          drawn += r.success;
+          sim::TopViewOptions view;
+          view.trajectory = r.trajectory;
+          view.camera = t.env.camera;
+          for (int k = 0; k < static_cast<int>(r.trajectory.size()); k += 10) view.frustum_steps.push_back(k);
+          const char* outcome = r.success ? "success" : r.collision ? "collision" : "timeout";
+          view.title = t.label + " seed " + std::to_string(r.seed) + ": " + outcome + ", " +
+                       std::to_string(r.steps) + " steps, return " +
+                       std::to_string(static_cast<int>(std::lround(r.episode_return)));
+          sim::writeImagePng((fs::path(traj_dir) / (t.label + "_seed" + std::to_string(r.seed) + "_" +
+                                                    outcome + ".png")).string(),
+                             sim::renderTopView(r.scenario, view));
+        }
+      }
+    }
+    std::cout << "policy: " << (policy_name == "greedy" ? "greedy (straight to the goal)" : model_path)
+              << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
+              << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
+              << nav::metricsTable(all);
+    if (!json_path.empty()) writeFileAtomically(json_path, nav::metricsJson(all));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drqn-eval: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
