@@ -221,7 +221,12 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      std::ofstream(out + "/steps.csv.tmp") << csv.str();
+      {
+        std::ofstream f(out + "/steps.csv.tmp", std::ios::trunc);
+        f << csv.str();
+        f.flush();
+        if (!f) throw Error(out + "/steps.csv: write failed");
+      }
       std::filesystem::rename(out + "/steps.csv.tmp", out + "/steps.csv");
       for (std::size_t k = 0; k < opt.trajectory.size(); k += 5) opt.frustum_steps.push_back(static_cast<int>(k));
       opt.title = scenario.name + "  rollout: " + std::to_string(opt.trajectory.size() - 1) + " steps, " + outcome;
