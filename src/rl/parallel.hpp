@@ -6,12 +6,27 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <type_traits>
 
 namespace drqn::rl::detail {
 
-/// True when the caller may open a parallel region (more than one thread configured and not
-/// already inside one).
-inline bool mayParallelize() { return threads() > 1 && !omp_in_parallel(); }
+/// Per-thread switch that keeps every kernel of this thread sequential (the batch-1 action
+/// path: a parallel region costs more than the work, and on a busy machine much more).
+inline int& sequentialDepth() {
+  static thread_local int depth = 0;
+  return depth;
+}
+/// RAII: kernels called while it lives run on the calling thread only.
+struct SequentialScope {
+  SequentialScope() { ++sequentialDepth(); }
+  ~SequentialScope() { --sequentialDepth(); }
+  SequentialScope(const SequentialScope&) = delete;
+  SequentialScope& operator=(const SequentialScope&) = delete;
+};
+
+/// True when the caller may open a parallel region (more than one thread configured, not
+/// already inside one, no SequentialScope active).
+inline bool mayParallelize() { return threads() > 1 && !omp_in_parallel() && sequentialDepth() == 0; }
 
 /// dst = a·b (or dst += a·b). Eigen's own threading is switched off in this module (its
 /// parallel GEMM allocates on every call); large products are split here by columns (or rows)
@@ -19,9 +34,24 @@ inline bool mayParallelize() { return threads() > 1 && !omp_in_parallel(); }
 template <typename Dst, typename A, typename B>
 void gemm(Dst&& dst, const A& a, const B& b, bool accumulate = false) {
   const Eigen::Index m = dst.rows(), n = dst.cols(), k = a.cols();
+  using AType = std::decay_t<A>;
+  if constexpr (std::is_same_v<AType, Eigen::Matrix<typename AType::Scalar, Eigen::Dynamic, Eigen::Dynamic>>) {
+    // Few columns (batch-1 acting): one streaming pass over the column-major a, instead of
+    // Eigen's GEMM that first packs all of a (three passes over a weight matrix of megabytes).
+    // Memory-bound and run on one thread: a parallel region per product costs more than it
+    // saves once the machine is busy (a descheduled worker stalls the whole region).
+    if (n <= 4 && m >= 64) {
+      if (!accumulate) dst.setZero();
+      for (Eigen::Index p = 0; p < k; ++p) {
+        const auto col = a.col(p);
+        for (Eigen::Index j = 0; j < n; ++j) dst.col(j) += col * b(p, j);
+      }
+      return;
+    }
+  }
   const double flops = 2.0 * static_cast<double>(m) * static_cast<double>(n) * static_cast<double>(k);
   const int nt = threads();
-  if (nt > 1 && flops > 8e6 && !omp_in_parallel()) {
+  if (flops > 8e6 && mayParallelize()) {
     const bool by_cols = n >= 64 * nt || n >= m;
 #pragma omp parallel num_threads(nt)
     {

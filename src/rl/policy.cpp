@@ -1,6 +1,8 @@
 /// @file Batch-1 action selection.
 #include "drqn/rl/policy.hpp"
 
+#include "parallel.hpp"
+
 namespace drqn::rl {
 
 ActionSelector::ActionSelector(const NetworkConfig& config, bool carry_state)
@@ -37,6 +39,7 @@ void ActionSelector::push(const Frame& next, const Network<float>& net) {
 }
 
 const Matrix<float>& ActionSelector::evaluate(const Network<float>& net) {
+  const detail::SequentialScope sequential;
   const int steps = carry_ ? 1 : cfg_.unroll;
   const int offset = hist_.frames() - (steps + cfg_.frames_per_step - 1);  // carry: newest C frames
   fillSample<float>(

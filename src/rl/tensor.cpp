@@ -1,6 +1,8 @@
 /// @file Threads, shapes and the random generator of the rl module.
 #include "drqn/rl/tensor.hpp"
 
+#include "parallel.hpp"
+
 #include <omp.h>
 
 #include <atomic>
@@ -30,6 +32,14 @@ void setThreads(int n) {
 }
 
 int threads() { return threadCount().load(std::memory_order_relaxed); }
+
+void matmul(const Matrix<float>& a, const Matrix<float>& b, Matrix<float>& c) {
+  if (a.cols() != b.rows())
+    throw ShapeError("matmul: (" + std::to_string(a.rows()) + ", " + std::to_string(a.cols()) + ") x (" +
+                     std::to_string(b.rows()) + ", " + std::to_string(b.cols()) + ")");
+  c.resize(a.rows(), b.cols());
+  detail::gemm(c, a, b);
+}
 
 std::string Shape::str() const {
   return std::to_string(channels) + "x" + std::to_string(height) + "x" + std::to_string(width);

@@ -78,6 +78,10 @@ void setThreads(int n);
 /// The number of threads the module's kernels use.
 int threads();
 
+/// c = a·b with the module's threads and SIMD kernels (the GEMM every layer uses).
+/// a (m, k), b (k, n); c is resized to (m, n). Throws ShapeError when the inner sizes differ.
+void matmul(const Matrix<float>& a, const Matrix<float>& b, Matrix<float>& c);
+
 /// Small, fast, seedable random generator (xoshiro256**, seeded through splitmix64). Its
 /// sequence depends only on the seed, on every platform; its state can be saved and restored.
 class Rng {

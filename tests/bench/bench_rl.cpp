@@ -1,0 +1,87 @@
+// rl benchmarks: the machine's sgemm limit, one full double-DRQN update of the paper's network,
+// and batch-1 action selection. GFLOP/s counters come from the layer shapes.
+#include "drqn/rl.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+using namespace drqn::rl;
+
+namespace {
+
+// Random costmap-like frames (values 0/64/128/255) and states, for `episodes` of `len` steps.
+void fillReplay(DqnAgent& agent, int episodes, int len, std::uint64_t seed) {
+  Rng rng(seed);
+  const NetworkConfig& n = agent.config().network;
+  std::vector<std::uint8_t> map(static_cast<std::size_t>(n.map_height) * n.map_width);
+  std::vector<float> st(4);
+  const std::uint8_t values[4] = {0, 64, 128, 255};
+  auto frame = [&] {
+    for (auto& v : map) v = values[rng.uniformInt(4)];
+    for (auto& v : st) v = static_cast<float>(rng.uniform());
+    return Frame{map.data(), map.size(), st.data(), st.size()};
+  };
+  for (int e = 0; e < episodes; ++e) {
+    agent.beginEpisode(frame());
+    for (int t = 0; t < len; ++t) {
+      const int a = static_cast<int>(rng.uniformInt(28));
+      agent.observe(a, static_cast<float>(rng.uniform() - 0.5), t == len - 1, frame());
+    }
+  }
+}
+
+void BM_Sgemm2048(benchmark::State& state) {
+  const Eigen::Index n = 2048;
+  Matrix<float> a = Matrix<float>::Random(n, n), b = Matrix<float>::Random(n, n), c;
+  matmul(a, b, c);
+  for (auto _ : state) {
+    matmul(a, b, c);
+    benchmark::DoNotOptimize(c.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * n * n * n * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["threads"] = threads();
+}
+BENCHMARK(BM_Sgemm2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_TrainUpdate(benchmark::State& state) {
+  DqnConfig cfg;  // the paper's DRQN, Adam, double-Q, dueling, unroll 3
+  cfg.batch_size = static_cast<int>(state.range(0));
+  cfg.replay_capacity = 20000;
+  cfg.seed = 1;
+  auto agent = std::make_unique<DqnAgent>(cfg);
+  fillReplay(*agent, 60, 200, 2);
+  agent->update();  // warm: sizes every workspace
+  for (auto _ : state) {
+    const UpdateStats s = agent->update();
+    benchmark::DoNotOptimize(s.loss);
+  }
+  const Network<float>& net = agent->online();
+  const double flops = 3 * net.forwardFlops(cfg.batch_size) + net.backwardFlops(cfg.batch_size);
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP"] = flops * 1e-9;
+}
+BENCHMARK(BM_TrainUpdate)->Arg(64)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+void BM_Act(benchmark::State& state) {
+  NetworkConfig cfg = drqnConfig();
+  QPolicy policy(Network<float>(cfg, 1));
+  Rng rng(4);
+  std::vector<std::uint8_t> map(3600);
+  for (auto& v : map) v = static_cast<std::uint8_t>(rng.uniformInt(4) * 64);
+  std::vector<float> st{2.0f, 0.3f, 0.2f, 0.0f};
+  const Frame f{map.data(), map.size(), st.data(), st.size()};
+  policy.reset();
+  policy.act(f);
+  for (auto _ : state) benchmark::DoNotOptimize(policy.act(f));
+  state.counters["GFLOP/s"] = benchmark::Counter(policy.network().forwardFlops(1) * 1e-9,
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Act)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

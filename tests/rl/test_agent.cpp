@@ -1,0 +1,311 @@
+// Double DQN / DRQN agent: targets by hand, a gridworld, a memory task, checkpoints, bad input.
+#include "drqn/rl/dqn_agent.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace drqn::rl;
+
+namespace {
+
+std::string tempPath(const std::string& name) { return std::string(DRQN_BINARY_DIR) + "/rl_test_" + name; }
+
+// 4x4 gridworld drawn as a 4x4 image: agent 255, goal 128. Start (0,0), goal (3,3).
+// Actions: 0 up, 1 down, 2 left, 3 right. −1 per step, +10 on reaching the goal (terminal),
+// timeout after 20 steps. Optimal return: 5·(−1) + 10 = 5 in 6 steps.
+struct Grid {
+  int r = 0, c = 0, t = 0;
+  std::vector<std::uint8_t> map = std::vector<std::uint8_t>(16, 0);
+  std::vector<float> state;  // none
+  Frame frame() {
+    std::fill(map.begin(), map.end(), 0);
+    map[15] = 128;
+    map[static_cast<std::size_t>(r * 4 + c)] = 255;
+    return Frame{map.data(), map.size(), state.data(), 0};
+  }
+  Frame reset() {
+    r = c = t = 0;
+    return frame();
+  }
+  // returns reward; sets done/terminal
+  float step(int a, bool& done, bool& terminal) {
+    if (a == 0) r = std::max(0, r - 1);
+    if (a == 1) r = std::min(3, r + 1);
+    if (a == 2) c = std::max(0, c - 1);
+    if (a == 3) c = std::min(3, c + 1);
+    ++t;
+    terminal = r == 3 && c == 3;
+    done = terminal || t >= 20;
+    return terminal ? 10.0f : -1.0f;
+  }
+};
+
+DqnConfig gridConfig(std::uint64_t seed) {
+  DqnConfig c;
+  NetworkConfig& n = c.network;
+  n = dqnConfig(1);
+  n.map_height = 4;
+  n.map_width = 4;
+  n.state_dim = 0;
+  n.convs = {{16, 2, 1}, {16, 2, 1}};  // 4 → 3 → 2
+  n.fc = {64};
+  n.num_actions = 4;
+  c.batch_size = 32;
+  c.replay_capacity = 5000;
+  c.target_period = 100;
+  c.epsilon_decay_steps = 2000;
+  c.gamma = 0.9;
+  c.seed = seed;
+  return c;
+}
+
+double greedyReturn(DqnAgent& agent, Grid& env) {
+  agent.beginEpisode(env.reset());
+  double ret = 0;
+  bool done = false, terminal = false;
+  while (!done) {
+    const int a = agent.act(false);
+    ret += env.step(a, done, terminal);
+    agent.observe(a, 0.0f, terminal, env.frame());
+  }
+  return ret;
+}
+
+// The memory task: a cue (left or right half lit) at step 0, blank maps at steps 1 and 2; at
+// step 2 the action must name the cue (+1, else −1). State: [steps left].
+struct Memory {
+  int cue = 0, t = 0;
+  Rng rng;
+  std::vector<std::uint8_t> map = std::vector<std::uint8_t>(36, 0);
+  std::vector<float> state = std::vector<float>(1, 0.0f);
+  explicit Memory(std::uint64_t seed) : rng(seed) {}
+  Frame frame() {
+    std::fill(map.begin(), map.end(), 0);
+    if (t == 0)
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 3; ++c) map[static_cast<std::size_t>(r * 6 + c + 3 * cue)] = 255;
+    state[0] = static_cast<float>(2 - t);
+    return Frame{map.data(), map.size(), state.data(), 1};
+  }
+  Frame reset() {
+    cue = static_cast<int>(rng.uniformInt(2));
+    t = 0;
+    return frame();
+  }
+  float step(int a, bool& done) {
+    float r = 0;
+    if (t == 2) r = a == cue ? 1.0f : -1.0f;
+    ++t;
+    done = t == 3;
+    return r;
+  }
+};
+
+DqnConfig memoryConfig(bool lstm, std::uint64_t seed) {
+  DqnConfig c;
+  NetworkConfig& n = c.network;
+  n = lstm ? drqnConfig() : dqnConfig(1);
+  n.map_height = 6;
+  n.map_width = 6;
+  n.state_dim = 1;
+  n.convs = {{8, 3, 1}, {8, 2, 2}};  // 6 → 4 → 2
+  if (lstm) n.lstm_hidden = 16;
+  n.fc = {32};
+  n.num_actions = 2;
+  c.batch_size = 32;
+  c.replay_capacity = 3000;
+  c.target_period = 50;
+  c.epsilon_decay_steps = 900;
+  c.seed = seed;
+  return c;
+}
+
+double trainMemory(DqnAgent& agent, int episodes, std::uint64_t env_seed) {
+  Memory env(env_seed);
+  for (int e = 0; e < episodes; ++e) {
+    agent.beginEpisode(env.reset());
+    bool done = false;
+    while (!done) {
+      const int a = agent.act();
+      const float r = env.step(a, done);
+      agent.observe(a, r, done, env.frame());
+      if (agent.replay().size() >= 200) agent.update();
+    }
+  }
+  Memory test(env_seed + 1000);
+  int wins = 0;
+  const int n = 200;
+  for (int e = 0; e < n; ++e) {
+    agent.beginEpisode(test.reset());
+    bool done = false;
+    float r = 0;
+    while (!done) {
+      const int a = agent.act(false);
+      r = test.step(a, done);
+      agent.observe(a, r, done, test.frame());
+    }
+    wins += r > 0;
+  }
+  return static_cast<double>(wins) / n;
+}
+
+}  // namespace
+
+TEST(DqnAgent, DoubleQTargetsByHand) {
+  // 3 actions, batch 3: online picks the argmax, the target network values it.
+  Matrix<float> qo(3, 3), qt(3, 3);
+  qo << 1, 5, 0,  //
+      2, 1, 0,    //
+      0, 2, 9;
+  qt << 10, 30, 70,  //
+      20, 40, 80,    //
+      90, 50, 60;
+  std::vector<TransitionRef> b(3);
+  b[0].reward = 1.0f;   // argmax online col 0 = action 1 → qt 20
+  b[1].reward = -2.0f;  // argmax online col 1 = action 0 → qt 30
+  b[2].reward = 5.0f;
+  b[2].terminal = true;  // no bootstrap
+  Vector<float> y;
+  DqnAgent::targets(qo, qt, b, 0.5, true, y);
+  EXPECT_FLOAT_EQ(y(0), 1.0f + 0.5f * 20.0f);
+  EXPECT_FLOAT_EQ(y(1), -2.0f + 0.5f * 30.0f);
+  EXPECT_FLOAT_EQ(y(2), 5.0f);
+  DqnAgent::targets(qo, qt, b, 0.5, false, y);  // plain DQN: max of the target network
+  EXPECT_FLOAT_EQ(y(0), 1.0f + 0.5f * 90.0f);
+  EXPECT_FLOAT_EQ(y(1), -2.0f + 0.5f * 50.0f);
+}
+
+TEST(DqnAgent, EpsilonScheduleIsLinear) {
+  DqnConfig c = gridConfig(1);
+  c.epsilon_decay_steps = 100;
+  DqnAgent agent(c);
+  Grid env;
+  agent.beginEpisode(env.reset());
+  EXPECT_DOUBLE_EQ(agent.epsilon(), 1.0);
+  for (int i = 0; i < 50; ++i) agent.act();
+  EXPECT_NEAR(agent.epsilon(), 0.55, 1e-12);
+  for (int i = 0; i < 100; ++i) agent.act();
+  EXPECT_DOUBLE_EQ(agent.epsilon(), 0.1);
+  agent.act(false);  // greedy acting does not count
+  EXPECT_EQ(agent.envSteps(), 150);
+}
+
+TEST(DqnAgent, LearnsGridworldToOptimalReturn) {
+  DqnAgent agent(gridConfig(3));
+  Grid env;
+  int steps = 0;
+  while (steps < 4000) {
+    agent.beginEpisode(env.reset());
+    bool done = false, terminal = false;
+    while (!done) {
+      const int a = agent.act();
+      const float r = env.step(a, done, terminal);
+      agent.observe(a, r, terminal, env.frame());
+      ++steps;
+      if (agent.replay().size() >= 200) agent.update();
+    }
+  }
+  EXPECT_DOUBLE_EQ(greedyReturn(agent, env), 5.0) << "seed 3";
+}
+
+TEST(DqnAgent, DrqnSolvesTheMemoryTaskThatOneFrameDqnCannot) {
+  DqnAgent drqn(memoryConfig(true, 5));
+  DqnAgent dqn(memoryConfig(false, 5));
+  const double drqn_rate = trainMemory(drqn, 500, 11);
+  const double dqn_rate = trainMemory(dqn, 500, 11);
+  EXPECT_GE(drqn_rate, 0.95) << "seed 5";
+  EXPECT_LE(dqn_rate, 0.65) << "seed 5";
+  std::printf("memory task success: DRQN %.3f, 1-frame DQN %.3f\n", drqn_rate, dqn_rate);
+}
+
+TEST(DqnAgent, StoredStateBurnInSolvesTheMemoryTask) {
+  DqnConfig c = memoryConfig(true, 6);
+  c.stored_state = true;
+  c.burn_in = 2;
+  DqnAgent agent(c);
+  EXPECT_GE(trainMemory(agent, 500, 12), 0.95) << "seed 6";
+  // the replay holds the LSTM state carried while acting (non-zero after the first frame)
+  const auto& r = agent.replay();
+  const std::uint64_t g = r.totalFrames() - 2;
+  EXPECT_GT(Eigen::Map<const Vector<float>>(r.storedH(g), 16).norm(), 0.0f);
+  EXPECT_EQ(Eigen::Map<const Vector<float>>(r.storedH(r.episodeStart(g)), 16).norm(), 0.0f);
+}
+
+TEST(DqnAgent, CheckpointResumesExactly) {
+  DqnConfig c = memoryConfig(true, 8);
+  c.batch_size = 16;
+  DqnAgent a(c);
+  trainMemory(a, 40, 3);
+  const std::string path = tempPath("ckpt.drqn");
+  a.saveCheckpoint(path);
+  DqnAgent b(c);
+  b.loadCheckpoint(path);
+  EXPECT_EQ(b.envSteps(), a.envSteps());
+  EXPECT_EQ(b.updates(), a.updates());
+  for (int i = 0; i < 5; ++i) {
+    const UpdateStats sa = a.update(), sb = b.update();
+    EXPECT_EQ(sa.loss, sb.loss);
+  }
+  auto pa = a.online().parameters();
+  auto pb = b.online().parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_EQ(pa[i]->value, pb[i]->value) << pa[i]->name;
+  // same exploration draws
+  Memory ea(1), eb(1);
+  a.beginEpisode(ea.reset());
+  b.beginEpisode(eb.reset());
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(a.act(), b.act());
+  // a checkpoint of another architecture is refused
+  DqnAgent other(memoryConfig(false, 8));
+  EXPECT_THROW(other.loadCheckpoint(path), FormatError);
+  // a model file is not a checkpoint
+  a.saveModel(path + ".model");
+  EXPECT_THROW(b.loadCheckpoint(path + ".model"), FormatError);
+  EXPECT_EQ(loadModel(path + ".model").parameterCount(), a.online().parameterCount());
+  std::remove(path.c_str());
+  std::remove((path + ".model").c_str());
+}
+
+TEST(DqnAgent, WrongSizeObservationThrows) {
+  DqnAgent agent(memoryConfig(true, 1));
+  std::vector<std::uint8_t> map(35);
+  std::vector<float> st(1, 0.0f);
+  EXPECT_THROW(agent.beginEpisode(Frame{map.data(), map.size(), st.data(), 1}), ObservationError);
+  map.resize(36);
+  EXPECT_THROW(agent.beginEpisode(Frame{map.data(), map.size(), st.data(), 4}), ObservationError);
+  agent.beginEpisode(Frame{map.data(), map.size(), st.data(), 1});
+  EXPECT_THROW(agent.observe(0, 0.0f, false, Frame{map.data(), 3600, st.data(), 1}), ObservationError);
+  EXPECT_THROW(agent.observe(7, 0.0f, false, Frame{map.data(), map.size(), st.data(), 1}), Error);
+  try {
+    agent.observe(0, 0.0f, false, Frame{map.data(), 30, st.data(), 1});
+  } catch (const ObservationError& e) {
+    EXPECT_NE(std::string(e.what()).find("30 bytes, expected 36"), std::string::npos) << e.what();
+  }
+}
+
+TEST(QPolicy, MatchesTheFullWindowForward) {
+  NetworkConfig n = memoryConfig(true, 1).network;
+  Network<float> net(n, 4);
+  QPolicy policy(net);
+  Memory env(2);
+  std::vector<std::vector<std::uint8_t>> maps;
+  std::vector<std::vector<float>> states;
+  Frame f = env.reset();
+  for (int t = 0; t < 3; ++t) {
+    maps.emplace_back(f.map, f.map + 36);
+    states.emplace_back(f.state, f.state + 1);
+    policy.act(f);
+    bool done;
+    env.step(0, done);
+    f = env.frame();
+  }
+  // window [f0, f1, f2] by hand
+  Workspace<float> ws;
+  ws.resizeInput(36, 1, 3, 1);
+  for (int t = 0; t < 3; ++t) {
+    for (int p = 0; p < 36; ++p) ws.maps(p, t) = maps[t][p] / 255.0f;
+    ws.states(0, t) = states[t][0];
+  }
+  net.forward(ws, 1);
+  EXPECT_LT((ws.out - policy.qValues()).cwiseAbs().maxCoeff(), 1e-6f);
+}

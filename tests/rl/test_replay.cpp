@@ -1,0 +1,151 @@
+// Sequence replay: windows never cross episodes, eviction, deterministic sampling, memory.
+#include "drqn/rl/replay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace drqn::rl;
+
+namespace {
+
+constexpr int kH = 4, kW = 4;
+
+// Frame whose first map byte is the episode id and second the step within the episode.
+struct Maker {
+  std::vector<std::uint8_t> map = std::vector<std::uint8_t>(kH * kW, 0);
+  std::vector<float> state = std::vector<float>(2, 0.0f);
+  Frame make(int episode, int step) {
+    map[0] = static_cast<std::uint8_t>(episode);
+    map[1] = static_cast<std::uint8_t>(step);
+    state[0] = static_cast<float>(episode);
+    state[1] = static_cast<float>(step);
+    return Frame{map.data(), map.size(), state.data(), state.size()};
+  }
+};
+
+ReplayConfig config(std::size_t capacity, std::uint64_t seed, int history = 3) {
+  ReplayConfig c;
+  c.capacity = capacity;
+  c.map_height = kH;
+  c.map_width = kW;
+  c.state_dim = 2;
+  c.history = history;
+  c.seed = seed;
+  return c;
+}
+
+// Episodes of varying lengths; the last one ends by timeout (not terminal).
+void fill(SequenceReplay& r, int episodes, std::uint64_t seed) {
+  Maker m;
+  Rng rng(seed);
+  for (int e = 0; e < episodes; ++e) {
+    const int len = 1 + static_cast<int>(rng.uniformInt(9));
+    r.beginEpisode(m.make(e, 0));
+    for (int t = 0; t < len; ++t) {
+      const bool terminal = (e % 3 != 2) && t == len - 1;
+      r.append(t % 5, static_cast<float>(10 * e + t), terminal, m.make(e, t + 1));
+    }
+  }
+}
+
+}  // namespace
+
+TEST(Replay, WindowsNeverCrossEpisodes) {
+  SequenceReplay r(config(1000, 1, 4));
+  fill(r, 60, 2);
+  std::vector<TransitionRef> batch;
+  r.sample(2000, batch);
+  for (const auto& t : batch) {
+    const int ep = r.map(t.index)[0], step = r.map(t.index)[1];
+    EXPECT_EQ(t.action, step % 5);
+    EXPECT_FLOAT_EQ(t.reward, static_cast<float>(10 * ep + step));
+    for (int shift = 0; shift <= 1; ++shift) {
+      const std::uint64_t g = t.index + static_cast<std::uint64_t>(shift);
+      for (int j = 0; j < 4; ++j) {
+        const std::uint8_t* m = r.map(r.windowFrame(g, 4, j));
+        EXPECT_EQ(m[0], ep) << "window of transition " << t.index << " left its episode";
+        // consecutive steps, the first frame repeated before the episode start
+        EXPECT_EQ(m[1], std::max(0, step + shift - (3 - j)));
+        EXPECT_EQ(r.state(r.windowFrame(g, 4, j))[1], static_cast<float>(m[1]));
+      }
+    }
+  }
+}
+
+TEST(Replay, TerminalFlagsAndLastFrameNeverSampled) {
+  SequenceReplay r(config(1000, 3));
+  Maker m;
+  r.beginEpisode(m.make(0, 0));
+  r.append(1, 1.0f, false, m.make(0, 1));
+  r.append(2, 2.0f, true, m.make(0, 2));
+  EXPECT_THROW(r.append(3, 0.0f, false, m.make(0, 3)), Error);  // the episode ended
+  std::vector<TransitionRef> batch;
+  r.sample(500, batch);
+  std::set<std::uint64_t> seen;
+  for (const auto& t : batch) {
+    seen.insert(t.index);
+    EXPECT_EQ(t.terminal, t.index == 1);
+  }
+  EXPECT_EQ(seen, (std::set<std::uint64_t>{0, 1}));  // frame 2 has no successor
+}
+
+TEST(Replay, EvictionKeepsCapacityAndDropsBrokenWindows) {
+  const std::size_t cap = 50;
+  SequenceReplay r(config(cap, 4));
+  fill(r, 40, 5);
+  ASSERT_GT(r.totalFrames(), cap);
+  EXPECT_EQ(r.size(), cap);
+  const std::uint64_t oldest = r.totalFrames() - cap;
+  // frames before `oldest` are gone; transitions whose window needs them are invalid
+  for (std::uint64_t g = oldest; g + 1 < r.totalFrames(); ++g) {
+    const std::uint64_t first = r.windowFrame(g, 3, 0);
+    if (first < oldest) EXPECT_FALSE(r.valid(g)) << g;
+  }
+  EXPECT_FALSE(r.valid(oldest - 1));
+  std::vector<TransitionRef> batch;
+  r.sample(3000, batch);
+  for (const auto& t : batch) {
+    EXPECT_GE(r.windowFrame(t.index, 3, 0), oldest);
+    EXPECT_LT(t.index + 1, r.totalFrames());
+  }
+  EXPECT_EQ(r.memoryBytes(), cap * (kH * kW + 2 * 4 + 4 + 4 + 1 + 8));
+}
+
+TEST(Replay, SamplingIsDeterministicPerSeed) {
+  SequenceReplay a(config(500, 9)), b(config(500, 9)), c(config(500, 10));
+  fill(a, 50, 1);
+  fill(b, 50, 1);
+  fill(c, 50, 1);
+  std::vector<TransitionRef> sa, sb, sc;
+  a.sample(256, sa);
+  b.sample(256, sb);
+  c.sample(256, sc);
+  int same_c = 0;
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    EXPECT_EQ(sa[i].index, sb[i].index);
+    same_c += sa[i].index == sc[i].index;
+  }
+  EXPECT_LT(same_c, 64);  // another seed draws other transitions
+}
+
+TEST(Replay, BadFramesAndEmptyReplayThrow) {
+  SequenceReplay r(config(100, 1));
+  std::vector<std::uint8_t> small(kH * kW - 1);
+  std::vector<float> st(2, 0.0f);
+  EXPECT_THROW(r.beginEpisode(Frame{small.data(), small.size(), st.data(), st.size()}), ObservationError);
+  std::vector<std::uint8_t> ok(kH * kW);
+  EXPECT_THROW(r.beginEpisode(Frame{ok.data(), ok.size(), st.data(), 3}), ObservationError);
+  st[1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(r.beginEpisode(Frame{ok.data(), ok.size(), st.data(), st.size()}), ObservationError);
+  std::vector<TransitionRef> batch;
+  EXPECT_THROW(r.sample(4, batch), Error);
+  EXPECT_THROW(r.append(0, 0.0f, false, Frame{ok.data(), ok.size(), st.data(), st.size()}), Error);
+}
+
+TEST(Replay, PaperCapacityMemory) {
+  ReplayConfig c;  // 2e5 frames of 60x60
+  SequenceReplay r(c);
+  // 3600 map bytes + 16 state + 4 action + 4 reward + 1 flags + 8 episode start per frame
+  EXPECT_EQ(r.memoryBytes(), 200000u * (3600 + 16 + 4 + 4 + 1 + 8));
+}
