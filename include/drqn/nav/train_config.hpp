@@ -1,0 +1,67 @@
+/// @file train_config.hpp  The training configuration (one YAML file): environment, agent,
+/// training loop and curriculum. Every hyper-parameter lives here; nothing is hard-coded.
+#pragma once
+
+#include "drqn/rl/dqn_agent.hpp"
+#include "drqn/sim/env.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+
+namespace drqn::nav {
+
+/// The training loop. Steps count environment steps over all environments.
+struct LoopConfig {
+  std::int64_t total_env_steps = 1000000;
+  int num_envs = 8;                  ///< environments stepped together
+  int threads = 2;                   ///< worker threads for stepping and for the learner's GEMM
+  double updates_per_step = 0.02;    ///< replay ratio: gradient updates per environment step
+  std::int64_t learning_starts = 5000;   ///< environment steps before the first update
+  std::int64_t eval_every = 25000;   ///< environment steps between held-out evaluations (0: never)
+  int eval_episodes = 50;            ///< held-out episodes per evaluation
+  int eval_level = -1;               ///< random family's level of the evaluations; -1: the final one
+  std::uint64_t eval_seed = 1000000; ///< first held-out seed (training seeds never reach it)
+  std::int64_t checkpoint_every = 25000;  ///< environment steps between checkpoints (0: never)
+  double reward_scale = 1.0;         ///< rewards are multiplied by this before they are stored
+  double max_wall_s = 0.0;           ///< stop (with a checkpoint) after this wall time; 0: no limit
+};
+
+/// Curriculum over the random family's levels: level up when the success rate over the last
+/// `window` training episodes of the current level reaches `threshold`. Disabled, training
+/// stays at env.scenario.level.
+struct CurriculumConfig {
+  bool enabled = true;
+  int start_level = 0;
+  int window = 100;
+  double threshold = 0.8;
+};
+
+struct TrainConfig {
+  std::uint64_t seed = 0;
+  std::string network = "drqn";  ///< preset: drqn | dqn3 | dqn1
+  rl::DqnConfig agent;
+  LoopConfig train;
+  CurriculumConfig curriculum;
+  sim::EnvConfig env;
+
+  /// Throws Error naming the first bad key or value.
+  void validate() const;
+  /// Parses the file layout of data/configs/*.yaml: seed, network, agent {...}, train {...},
+  /// curriculum {...}, env {...} (sim::EnvConfig keys). Unknown keys, wrong types and values out
+  /// of range throw Error naming the key ("agent.learning_rate: ...").
+  static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");
+  static TrainConfig load(const std::string& path);
+  /// The resolved configuration: every agent, train and curriculum value, and the env section
+  /// as given (its absent keys take DESIGN.md's defaults).
+  YAML::Node toYaml() const;
+
+  YAML::Node env_node;           ///< the env section as read (for toYaml)
+  YAML::Node architecture_node;  ///< the architecture section as read, if any
+};
+
+/// Network presets by name: "drqn" (the paper's), "dqn3" (3 maps as channels), "dqn1".
+rl::NetworkConfig networkPreset(const std::string& name);
+
+}  // namespace drqn::nav

@@ -1,0 +1,101 @@
+/// @file trainer.hpp  The training loop of drqn-train: N environments stepped on worker
+/// threads with ε-greedy actions of the online network, whole episodes stored in the
+/// agent's sequence replay, gradient updates at a fixed replay ratio, the curriculum over the
+/// random family's levels, held-out evaluations, checkpoints that resume exactly.
+#pragma once
+
+#include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/train_config.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace drqn::nav {
+
+/// One finished training episode (a row of log.csv).
+struct EpisodeLog {
+  std::int64_t env_steps = 0;  ///< environment steps when it ended
+  std::int64_t episode = 0;
+  int level = 0;
+  double episode_return = 0.0;  ///< unscaled reward
+  bool success = false, collision = false, timeout = false;
+  int length = 0;
+  double epsilon = 0.0;
+  double mean_loss = 0.0;  ///< over the updates since the previous logged episode (NaN: none)
+  double mean_q = 0.0;
+  double wall_s = 0.0;
+};
+
+/// One held-out evaluation (a row of eval.csv).
+struct EvalLog {
+  std::int64_t env_steps = 0;
+  std::int64_t updates = 0;
+  int level = 0;  ///< training level at the time
+  Metrics metrics;
+  double wall_s = 0.0;
+};
+
+/// What the trainer reports while it runs (progress bar, logs).
+struct Progress {
+  std::int64_t env_steps = 0, total_env_steps = 0, episodes = 0, updates = 0;
+  int level = 0;
+  double recent_success = 0.0;  ///< over the curriculum window at this level
+  double epsilon = 0.0, loss = 0.0, steps_per_s = 0.0, wall_s = 0.0;
+  double best_eval_success = -1.0;
+};
+
+class Trainer {
+ public:
+  /// Prepares `out_dir`: a fresh run refuses a directory that already holds a run
+  /// (checkpoint.bin or log.csv) unless `resume`; resume restores the last checkpoint.
+  /// Throws Error on a bad directory or a checkpoint of another configuration.
+  Trainer(const TrainConfig& config, const std::string& out_dir, bool resume);
+  ~Trainer();
+
+  /// Runs until total_env_steps, max_wall_s or `stop` (checked every vector step; a
+  /// checkpoint is written before returning in every case). `report` is called about
+  /// every `report_every_s` seconds and at the end.
+  void run(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
+           double report_every_s = 0.5);
+
+  const std::vector<EpisodeLog>& episodes() const { return episodes_; }
+  const std::vector<EvalLog>& evaluations() const { return evals_; }
+  const rl::DqnAgent& agent() const;
+  Progress progress() const;
+
+ private:
+  struct EnvSlot;
+  void startEpisode(EnvSlot& slot);
+  void stepSlots(std::size_t begin, std::size_t end, std::size_t stride);
+  void finishEpisode(EnvSlot& slot);
+  void evaluate();
+  void writeCheckpoint();
+  void restoreCheckpoint();
+  void appendLogs();
+  void writeCurve() const;
+
+  TrainConfig config_;
+  std::string out_dir_;
+  std::unique_ptr<rl::DqnAgent> agent_;
+  std::vector<std::unique_ptr<EnvSlot>> slots_;
+  std::int64_t env_steps_ = 0;
+  double update_debt_ = 0.0;
+  int level_ = 0;
+  std::vector<std::uint8_t> window_;  ///< successes of recent episodes at the current level
+  std::vector<EpisodeLog> episodes_;
+  std::vector<EvalLog> evals_;
+  std::size_t episodes_logged_ = 0, evals_logged_ = 0;
+  double best_eval_ = -1.0;
+  double loss_sum_ = 0.0, q_sum_ = 0.0;
+  int loss_count_ = 0;
+  double last_loss_ = 0.0;
+  double wall_offset_s_ = 0.0;  ///< wall time of earlier runs of this directory
+  double start_wall_ = 0.0;
+  std::int64_t next_eval_ = 0, next_checkpoint_ = 0;
+};
+
+}  // namespace drqn::nav

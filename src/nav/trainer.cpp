@@ -1,0 +1,497 @@
+#include "drqn/nav/trainer.hpp"
+
+#include "drqn/nav/plot.hpp"
+#include "drqn/rl/serialize.hpp"
+#include "drqn/sim/vector_env.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+namespace drqn::nav {
+namespace fs = std::filesystem;
+
+namespace {
+
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Exact text form of a double (hex float), for the trainer state file.
+std::string hexDouble(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+double parseDouble(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
+
+void writeTextAtomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f) throw Error(path.string() + ": cannot write");
+  }
+  fs::rename(tmp, path);
+}
+
+const char* kLogHeader =
+    "env_steps,episode,level,return,success,collision,timeout,length,epsilon,mean_loss,mean_q,wall_s\n";
+const char* kEvalHeader =
+    "env_steps,updates,level,episodes,success_rate,collision_rate,timeout_rate,expected_return,"
+    "reach_time,aavc,wall_s\n";
+
+std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);  // header
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+}  // namespace
+
+struct Trainer::EnvSlot {
+  EnvSlot(int i, const sim::EnvConfig& env_config, const rl::NetworkConfig& net, std::uint64_t seed)
+      : index(i), env(env_config), selector(net, false), rng(seed * 0x9E3779B97F4A7C15ull + 977 * (i + 1)) {}
+  int index;
+  sim::Env env;
+  rl::ActionSelector selector;
+  rl::Rng rng;
+  std::uint64_t episode = 0;  // index of the current episode of this environment
+  int level = 0;
+  sim::Observation obs;
+  // The running episode: the newest map and the state of every observation, and the steps.
+  std::vector<std::uint8_t> maps;
+  std::vector<float> states;
+  std::vector<int> actions;
+  std::vector<float> rewards;
+  double ret = 0.0;
+  // Set by a worker when the episode ended in this vector step; consumed by the main thread.
+  bool finished = false;
+  bool success = false, collision = false, timeout = false;
+  std::vector<std::uint8_t> done_maps;
+  std::vector<float> done_states;
+  std::vector<int> done_actions;
+  std::vector<float> done_rewards;
+  double done_ret = 0.0;
+  int done_level = 0;
+
+  void pushFrame(const sim::Observation& o, int rows, int cols) {
+    const rl::Frame f = newestFrame(o, rows, cols);
+    maps.insert(maps.end(), f.map, f.map + f.map_size);
+    states.insert(states.end(), o.state.begin(), o.state.end());
+  }
+  rl::Frame frame(std::size_t t, std::size_t hw) const {
+    rl::Frame f;
+    f.map = done_maps.data() + t * hw;
+    f.map_size = hw;
+    f.state = done_states.data() + 4 * t;
+    f.state_size = 4;
+    return f;
+  }
+};
+
+Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool resume)
+    : config_(config), out_dir_(out_dir) {
+  config_.validate();
+  std::error_code ec;
+  const fs::path dir(out_dir_);
+  const bool has_run = fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "log.csv");
+  if (resume && !fs::exists(dir / "checkpoint.bin")) {
+    throw Error(out_dir_ + ": nothing to resume (no checkpoint.bin)");
+  }
+  if (!resume && has_run) {
+    throw Error(out_dir_ + ": holds a training run already; use --resume or another --out");
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(out_dir_ + ": cannot create the directory (" + ec.message() + ")");
+
+  agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
+  level_ = config_.curriculum.enabled ? config_.curriculum.start_level : config_.env.scenario.level;
+  for (int i = 0; i < config_.train.num_envs; ++i) {
+    slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.agent.network, config_.seed));
+  }
+  next_eval_ = config_.train.eval_every;
+  next_checkpoint_ = config_.train.checkpoint_every;
+  if (resume) {
+    restoreCheckpoint();
+  } else {
+    std::ofstream(dir / "config.yaml") << "# Resolved configuration of this run (drqn-train).\n"
+                                        << YAML::Dump(config_.toYaml()) << "\n";
+    for (auto& s : slots_) startEpisode(*s);
+  }
+}
+
+Trainer::~Trainer() = default;
+
+const rl::DqnAgent& Trainer::agent() const { return *agent_; }
+
+void Trainer::startEpisode(EnvSlot& s) {
+  s.level = level_;
+  s.env.setLevel(level_);
+  s.obs = s.env.reset(sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode));
+  s.maps.clear(), s.states.clear(), s.actions.clear(), s.rewards.clear();
+  s.ret = 0.0;
+  const auto& net = config_.agent.network;
+  s.pushFrame(s.obs, net.map_height, net.map_width);
+  s.selector.reset(newestFrame(s.obs, net.map_height, net.map_width));
+}
+
+void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) {
+  const auto& net = config_.agent.network;
+  const auto& a = config_.agent;
+  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
+  const double eps = a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+  for (std::size_t i = begin; i < end; i += stride) {
+    EnvSlot& s = *slots_[i];
+    const bool explore = s.rng.uniform() < eps;
+    const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
+    const int action = explore ? random_action : s.selector.greedy(agent_->online());
+    sim::StepResult r = s.env.step(action);
+    s.actions.push_back(action);
+    s.rewards.push_back(static_cast<float>(r.reward));
+    s.ret += r.reward;
+    s.pushFrame(r.observation, net.map_height, net.map_width);
+    if (r.terminated || r.truncated) {
+      s.finished = true;
+      s.success = r.info.success;
+      s.collision = r.info.collision;
+      s.timeout = !r.info.success && !r.info.collision;
+      s.done_maps.swap(s.maps), s.done_states.swap(s.states);
+      s.done_actions.swap(s.actions), s.done_rewards.swap(s.rewards);
+      s.done_ret = s.ret;
+      s.done_level = s.level;
+      ++s.episode;
+      startEpisode(s);
+    } else {
+      s.obs = std::move(r.observation);
+      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), agent_->online());
+    }
+  }
+}
+
+void Trainer::finishEpisode(EnvSlot& s) {
+  const auto& net = config_.agent.network;
+  const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
+  const std::size_t steps = s.done_actions.size();
+  agent_->beginEpisode(s.frame(0, hw));
+  for (std::size_t t = 0; t < steps; ++t) {
+    const bool last = t + 1 == steps;
+    agent_->observe(s.done_actions[t], static_cast<float>(s.done_rewards[t] * config_.train.reward_scale),
+                    last && !s.timeout, s.frame(t + 1, hw));
+  }
+  EpisodeLog log;
+  log.env_steps = env_steps_;
+  log.episode = static_cast<std::int64_t>(episodes_.size());
+  log.level = s.done_level;
+  log.episode_return = s.done_ret;
+  log.success = s.success, log.collision = s.collision, log.timeout = s.timeout;
+  log.length = static_cast<int>(steps);
+  const auto& a = config_.agent;
+  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
+  log.epsilon = a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+  log.mean_loss = loss_count_ ? loss_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
+  log.mean_q = loss_count_ ? q_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
+  loss_sum_ = q_sum_ = 0.0;
+  loss_count_ = 0;
+  log.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
+  episodes_.push_back(log);
+  s.finished = false;
+
+  // Curriculum: the success rate over the last `window` episodes of the current level.
+  if (config_.curriculum.enabled && s.done_level == level_ &&
+      level_ < config_.env.scenario.random.finalLevel()) {
+    window_.push_back(s.success ? 1 : 0);
+    if (window_.size() > static_cast<std::size_t>(config_.curriculum.window)) window_.erase(window_.begin());
+    if (window_.size() == static_cast<std::size_t>(config_.curriculum.window)) {
+      int sum = 0;
+      for (auto v : window_) sum += v;
+      if (sum >= config_.curriculum.threshold * config_.curriculum.window) {
+        ++level_;
+        window_.clear();
+      }
+    }
+  }
+}
+
+void Trainer::evaluate() {
+  sim::EnvConfig env = config_.env;
+  if (env.scenario.family == sim::Family::Random && !env.scenario.fixed) {
+    env.scenario.level = config_.train.eval_level >= 0 ? config_.train.eval_level
+                                                       : env.scenario.random.finalLevel();
+  }
+  rl::Network<float> copy(config_.agent.network, 0);
+  copy.copyParametersFrom(agent_->online());
+  ModelPolicy policy(std::move(copy));
+  EvalOptions opt;
+  opt.episodes = config_.train.eval_episodes;
+  opt.first_seed = config_.train.eval_seed;
+  opt.threads = config_.train.threads;
+  rl::setThreads(1);
+  const auto results = runEpisodes(env, policy, opt);
+  EvalLog e;
+  e.env_steps = env_steps_;
+  e.updates = agent_->updates();
+  e.level = level_;
+  e.metrics = summarize("heldout", results);
+  e.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
+  evals_.push_back(e);
+  // Best by held-out success rate, then by expected return.
+  const double score = e.metrics.success_rate * 1e6 + e.metrics.expected_return;
+  if (score > best_eval_) {
+    best_eval_ = score;
+    agent_->saveModel((fs::path(out_dir_) / "model.bin").string());
+  }
+}
+
+void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
+                  double report_every_s) {
+  start_wall_ = nowSeconds();
+  double last_report = -1e9;
+  const int threads = config_.train.threads;
+  const std::size_t n = slots_.size();
+  std::int64_t steps_at_start = env_steps_;
+  while (env_steps_ < config_.train.total_env_steps && !stop.load()) {
+    if (config_.train.max_wall_s > 0 && nowSeconds() - start_wall_ > config_.train.max_wall_s) break;
+    // Rollout: every environment one step, on `threads` workers, one network thread each.
+    rl::setThreads(1);
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), n);
+    std::vector<std::thread> pool;
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    for (std::size_t w = 1; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        try {
+          stepSlots(w, n, workers);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          failure = std::current_exception();
+        }
+      });
+    }
+    try {
+      stepSlots(0, n, workers);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      failure = std::current_exception();
+    }
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    env_steps_ += static_cast<std::int64_t>(n);
+    for (auto& s : slots_) {
+      if (s->finished) finishEpisode(*s);
+    }
+    // Learner: updates at the configured replay ratio, on all threads.
+    if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
+      update_debt_ += static_cast<double>(n) * config_.train.updates_per_step;
+      rl::setThreads(threads);
+      while (update_debt_ >= 1.0) {
+        const rl::UpdateStats st = agent_->update();
+        loss_sum_ += st.loss, q_sum_ += st.mean_q, ++loss_count_;
+        last_loss_ = st.loss;
+        update_debt_ -= 1.0;
+      }
+    }
+    if (config_.train.eval_every > 0 && env_steps_ >= next_eval_) {
+      evaluate();
+      next_eval_ += config_.train.eval_every;
+    }
+    if (config_.train.checkpoint_every > 0 && env_steps_ >= next_checkpoint_) {
+      writeCheckpoint();
+      next_checkpoint_ += config_.train.checkpoint_every;
+    }
+    const double now = nowSeconds();
+    if (report && now - last_report >= report_every_s) {
+      Progress p = progress();
+      p.steps_per_s = static_cast<double>(env_steps_ - steps_at_start) / std::max(1e-9, now - start_wall_);
+      report(p);
+      last_report = now;
+    }
+  }
+  if (evals_.empty() || evals_.back().env_steps != env_steps_) {
+    if (env_steps_ >= config_.train.total_env_steps) evaluate();  // the final model is judged too
+  }
+  writeCheckpoint();
+  if (report) {
+    Progress p = progress();
+    p.steps_per_s = static_cast<double>(env_steps_ - steps_at_start) / std::max(1e-9, nowSeconds() - start_wall_);
+    report(p);
+  }
+}
+
+Progress Trainer::progress() const {
+  Progress p;
+  p.env_steps = env_steps_;
+  p.total_env_steps = config_.train.total_env_steps;
+  p.episodes = static_cast<std::int64_t>(episodes_.size());
+  p.updates = agent_->updates();
+  p.level = level_;
+  int sum = 0, count = 0;
+  for (auto it = episodes_.rbegin(); it != episodes_.rend() && count < config_.curriculum.window; ++it) {
+    if (it->level != level_) break;
+    sum += it->success, ++count;
+  }
+  p.recent_success = count ? static_cast<double>(sum) / count : 0.0;
+  const auto& a = config_.agent;
+  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
+  p.epsilon = a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+  p.loss = last_loss_;
+  p.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
+  p.best_eval_success = evals_.empty() ? -1.0 : 0.0;
+  for (const auto& e : evals_) p.best_eval_success = std::max(p.best_eval_success, e.metrics.success_rate);
+  return p;
+}
+
+void Trainer::appendLogs() {
+  const fs::path dir(out_dir_);
+  std::ostringstream log;
+  log << kLogHeader;
+  char line[512];
+  for (const auto& e : episodes_) {
+    std::snprintf(line, sizeof line, "%lld,%lld,%d,%.6g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.3f\n",
+                  static_cast<long long>(e.env_steps), static_cast<long long>(e.episode), e.level,
+                  e.episode_return, e.success, e.collision, e.timeout, e.length, e.epsilon, e.mean_loss,
+                  e.mean_q, e.wall_s);
+    log << line;
+  }
+  writeTextAtomically(dir / "log.csv", log.str());
+  std::ostringstream ev;
+  ev << kEvalHeader;
+  for (const auto& e : evals_) {
+    const auto& m = e.metrics;
+    std::snprintf(line, sizeof line, "%lld,%lld,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n",
+                  static_cast<long long>(e.env_steps), static_cast<long long>(e.updates), e.level,
+                  m.episodes, m.success_rate, m.collision_rate, m.timeout_rate, m.expected_return,
+                  m.reach_time, m.aavc, e.wall_s);
+    ev << line;
+  }
+  writeTextAtomically(dir / "eval.csv", ev.str());
+}
+
+void Trainer::writeCurve() const {
+  CurveSeries s = seriesFromLogs("drqn", episodes_, evals_);
+  writeCurvePng((fs::path(out_dir_) / "curve.png").string(), {s}, config_.curriculum.window);
+}
+
+void Trainer::writeCheckpoint() {
+  const fs::path dir(out_dir_);
+  appendLogs();
+  if (!episodes_.empty()) writeCurve();
+  agent_->saveCheckpoint((dir / "checkpoint.bin.tmp").string(), /*include_replay=*/true);
+  YAML::Node st;
+  st["env_steps"] = env_steps_;
+  st["update_debt"] = hexDouble(update_debt_);
+  st["level"] = level_;
+  std::string w;
+  for (auto v : window_) w += v ? '1' : '0';
+  st["window"] = w;
+  st["best_eval"] = hexDouble(best_eval_);
+  st["next_eval"] = next_eval_;
+  st["next_checkpoint"] = next_checkpoint_;
+  st["loss_sum"] = hexDouble(loss_sum_);
+  st["q_sum"] = hexDouble(q_sum_);
+  st["loss_count"] = loss_count_;
+  st["last_loss"] = hexDouble(last_loss_);
+  st["wall_s"] = hexDouble(wall_offset_s_ + (nowSeconds() - start_wall_));
+  for (const auto& s : slots_) {
+    YAML::Node e;
+    e["episode"] = s->episode;
+    e["level"] = s->level;
+    e["actions"] = s->actions;
+    const auto rs = s->rng.state();
+    for (auto v : rs) e["rng"].push_back(std::to_string(v));
+    st["envs"].push_back(e);
+  }
+  writeTextAtomically(dir / "trainer_state.yaml", YAML::Dump(st) + "\n");
+  fs::rename(dir / "checkpoint.bin.tmp", dir / "checkpoint.bin");
+}
+
+void Trainer::restoreCheckpoint() {
+  const fs::path dir(out_dir_);
+  if (!fs::exists(dir / "trainer_state.yaml")) throw Error(out_dir_ + ": trainer_state.yaml is missing");
+  try {
+    agent_->loadCheckpoint((dir / "checkpoint.bin").string());
+  } catch (const std::exception& e) {
+    throw Error(out_dir_ + "/checkpoint.bin: " + e.what() + " (was it written with this configuration?)");
+  }
+  const YAML::Node st = YAML::LoadFile((dir / "trainer_state.yaml").string());
+  env_steps_ = st["env_steps"].as<std::int64_t>();
+  update_debt_ = parseDouble(st["update_debt"].as<std::string>());
+  level_ = st["level"].as<int>();
+  window_.clear();
+  for (char ch : st["window"].as<std::string>("")) window_.push_back(ch == '1');
+  best_eval_ = parseDouble(st["best_eval"].as<std::string>());
+  next_eval_ = st["next_eval"].as<std::int64_t>();
+  next_checkpoint_ = st["next_checkpoint"].as<std::int64_t>();
+  loss_sum_ = parseDouble(st["loss_sum"].as<std::string>());
+  q_sum_ = parseDouble(st["q_sum"].as<std::string>());
+  loss_count_ = st["loss_count"].as<int>();
+  last_loss_ = parseDouble(st["last_loss"].as<std::string>());
+  wall_offset_s_ = parseDouble(st["wall_s"].as<std::string>());
+  const YAML::Node envs = st["envs"];
+  if (!envs || envs.size() != slots_.size()) {
+    throw Error(out_dir_ + "/trainer_state.yaml: holds " + std::to_string(envs ? envs.size() : 0) +
+                " environments, the configuration " + std::to_string(slots_.size()));
+  }
+  // Each environment is rebuilt by replaying its running episode's actions from its seed.
+  const auto& net = config_.agent.network;
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    EnvSlot& s = *slots_[i];
+    s.episode = envs[i]["episode"].as<std::uint64_t>();
+    const int saved_level = level_;
+    level_ = envs[i]["level"].as<int>();
+    startEpisode(s);
+    level_ = saved_level;
+    for (int a : envs[i]["actions"].as<std::vector<int>>()) {
+      sim::StepResult r = s.env.step(a);
+      s.actions.push_back(a);
+      s.rewards.push_back(static_cast<float>(r.reward));
+      s.ret += r.reward;
+      s.pushFrame(r.observation, net.map_height, net.map_width);
+      s.obs = std::move(r.observation);
+      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), agent_->online());
+    }
+    std::array<std::uint64_t, 4> rs{};
+    for (int k = 0; k < 4; ++k) rs[k] = std::stoull(envs[i]["rng"][k].as<std::string>());
+    s.rng.setState(rs);
+  }
+  // Logs written at the checkpoint.
+  for (const auto& r : readCsv(dir / "log.csv")) {
+    if (r.size() < 12) continue;
+    EpisodeLog e;
+    e.env_steps = std::stoll(r[0]), e.episode = std::stoll(r[1]), e.level = std::stoi(r[2]);
+    e.episode_return = parseDouble(r[3]);
+    e.success = r[4] == "1", e.collision = r[5] == "1", e.timeout = r[6] == "1";
+    e.length = std::stoi(r[7]), e.epsilon = parseDouble(r[8]);
+    e.mean_loss = parseDouble(r[9]), e.mean_q = parseDouble(r[10]), e.wall_s = parseDouble(r[11]);
+    episodes_.push_back(e);
+  }
+  for (const auto& r : readCsv(dir / "eval.csv")) {
+    if (r.size() < 11) continue;
+    EvalLog e;
+    e.env_steps = std::stoll(r[0]), e.updates = std::stoll(r[1]), e.level = std::stoi(r[2]);
+    e.metrics.scenario = "heldout";
+    e.metrics.episodes = std::stoi(r[3]);
+    e.metrics.success_rate = parseDouble(r[4]), e.metrics.collision_rate = parseDouble(r[5]);
+    e.metrics.timeout_rate = parseDouble(r[6]), e.metrics.expected_return = parseDouble(r[7]);
+    e.metrics.reach_time = parseDouble(r[8]), e.metrics.aavc = parseDouble(r[9]);
+    e.wall_s = parseDouble(r[10]);
+    evals_.push_back(e);
+  }
+}
+
+}  // namespace drqn::nav

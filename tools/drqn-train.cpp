@@ -1,0 +1,100 @@
+// drqn-train: trains the double (dueling) DRQN — or a DQN baseline — with curriculum learning
+// in the simulator, from one YAML configuration.
+#include "drqn/nav/trainer.hpp"
+#include "drqn/version.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+std::string clock(double s) {
+  if (!(s >= 0) || s > 1e7) return "--:--";
+  char buf[32];
+  const int t = static_cast<int>(s);
+  std::snprintf(buf, sizeof buf, "%d:%02d:%02d", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace drqn;
+  CLI::App app{"drqn-train: curriculum training of the double, dueling DRQN (or a DQN baseline).\n"
+               "Writes DIR/config.yaml, log.csv, eval.csv, curve.png, model.bin (best held-out\n"
+               "evaluation) and checkpoint.bin (+ trainer_state.yaml) for --resume. Ctrl-C writes a\n"
+               "checkpoint before it stops."};
+  app.set_version_flag("--version", DRQN_VERSION_STRING);
+  std::string config_path, out_dir;
+  bool resume = false, no_curriculum = false, quiet = false;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  app.add_option("--config", config_path, "training configuration (data/configs/*.yaml)")->required();
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_flag("--resume", resume, "continue the run in --out from its last checkpoint");
+  auto* seed_opt = app.add_option("--seed", seed, "override the configuration's seed");
+  app.add_option("--threads", threads, "override train.threads")->check(CLI::PositiveNumber);
+  app.add_flag("--no-curriculum", no_curriculum, "train on the final level from the start (ablation)");
+  app.add_flag("--quiet", quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    nav::TrainConfig config = nav::TrainConfig::load(config_path);
+    if (*seed_opt) config.seed = config.agent.seed = seed;
+    if (threads > 0) config.train.threads = threads;
+    if (no_curriculum) {
+      config.curriculum.enabled = false;
+      config.env.scenario.level = config.env.scenario.random.finalLevel();
+    }
+    config.validate();
+    nav::Trainer trainer(config, out_dir, resume);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const bool tty = !quiet && ::isatty(2);
+    double last_line = -1e9;
+    trainer.run(g_stop, [&](const nav::Progress& p) {
+      if (quiet) return;
+      const double frac = static_cast<double>(p.env_steps) / static_cast<double>(p.total_env_steps);
+      const double eta = p.steps_per_s > 0 ? (p.total_env_steps - p.env_steps) / p.steps_per_s : -1;
+      char best[32] = "-";
+      if (p.best_eval_success >= 0) std::snprintf(best, sizeof best, "%.0f%%", 100 * p.best_eval_success);
+      if (tty) {
+        const int width = 24, filled = static_cast<int>(frac * width);
+        std::fprintf(stderr, "\r[%.*s%*s] %5.1f%% %lld/%lld steps  ep %lld  L%d  SR %3.0f%%  eps %.2f  loss %.3g  "
+                     "eval %s  %.0f st/s  ETA %s ",
+                     filled, "########################", width - filled, "", 100 * frac,
+                     static_cast<long long>(p.env_steps), static_cast<long long>(p.total_env_steps),
+                     static_cast<long long>(p.episodes), p.level, 100 * p.recent_success, p.epsilon, p.loss,
+                     best, p.steps_per_s, clock(eta).c_str());
+      } else if (p.wall_s - last_line >= 30 || p.env_steps >= p.total_env_steps) {
+        std::fprintf(stderr, "steps %lld/%lld (%.1f%%) episodes %lld updates %lld level %d SR %.0f%% eps %.2f "
+                     "loss %.3g best-eval %s %.0f steps/s wall %s ETA %s\n",
+                     static_cast<long long>(p.env_steps), static_cast<long long>(p.total_env_steps), 100 * frac,
+                     static_cast<long long>(p.episodes), static_cast<long long>(p.updates), p.level,
+                     100 * p.recent_success, p.epsilon, p.loss, best, p.steps_per_s, clock(p.wall_s).c_str(),
+                     clock(eta).c_str());
+        last_line = p.wall_s;
+      }
+    });
+    if (tty) std::fprintf(stderr, "\n");
+    const auto p = trainer.progress();
+    std::fprintf(stderr, "%s after %lld environment steps, %lld episodes, %lld updates, level %d, wall %s: %s\n",
+                 g_stop ? "stopped" : "finished", static_cast<long long>(p.env_steps),
+                 static_cast<long long>(p.episodes), static_cast<long long>(p.updates), p.level,
+                 clock(p.wall_s).c_str(), out_dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\ndrqn-train: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
