@@ -1,6 +1,7 @@
 /// @file Umbrella header of the rl module (learning core on Eigen).
 #pragma once
 
+#include "drqn/rl/curriculum.hpp"
 #include "drqn/rl/dqn_agent.hpp"
 #include "drqn/rl/layers.hpp"
 #include "drqn/rl/network.hpp"

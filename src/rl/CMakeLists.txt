@@ -13,6 +13,7 @@ drqn_module(rl SHARED
     replay.cpp
     policy.cpp
     dqn_agent.cpp
+    curriculum.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS OpenMP::OpenMP_CXX)
 
