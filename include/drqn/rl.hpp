@@ -8,6 +8,7 @@
 #include "drqn/rl/observation.hpp"
 #include "drqn/rl/optim.hpp"
 #include "drqn/rl/policy.hpp"
+#include "drqn/rl/ppo_agent.hpp"
 #include "drqn/rl/replay.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/rl/tensor.hpp"

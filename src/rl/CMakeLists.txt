@@ -14,6 +14,7 @@ drqn_module(rl SHARED
     policy.cpp
     dqn_agent.cpp
     curriculum.cpp
+    ppo_agent.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS OpenMP::OpenMP_CXX)
 

@@ -5,6 +5,7 @@ drqn_test(test_rl
     test_replay.cpp
     test_agent.cpp
     test_curriculum.cpp
+    test_ppo.cpp
   DEPS drqn::rl)
 
 # Separate executable: it interposes malloc & co. to count allocations of the action path.

@@ -1,0 +1,76 @@
+/// @file PPO actor-critic agent (the 3-frame PPO baseline): categorical policy over the actions,
+/// GAE(λ) advantages, clipped surrogate, value loss, entropy bonus, minibatch epochs.
+#pragma once
+
+#include "drqn/rl/network.hpp"
+#include "drqn/rl/optim.hpp"
+#include "drqn/rl/policy.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace drqn::rl {
+
+struct PpoConfig {
+  NetworkConfig network = ppoConfig(3);
+  OptimizerConfig optimizer{OptimizerKind::Adam, 3e-4};
+  double gamma = 0.97;
+  double lambda = 0.95;        ///< GAE λ
+  double clip = 0.2;           ///< ε of the clipped ratio
+  double value_coef = 0.5;
+  double entropy_coef = 0.01;
+  int horizon = 2048;          ///< steps per rollout
+  int epochs = 4;
+  int minibatch = 256;
+  double grad_clip = 0.5;      ///< 0 disables
+  bool normalize_advantages = true;
+  std::uint64_t seed = 0;
+  void validate() const;
+};
+
+struct PpoStats {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+};
+
+/// Loop: beginEpisode(f0); a = act(); …; observe(a, r, terminal, f1); when rolloutFull(): update().
+class PpoAgent {
+ public:
+  explicit PpoAgent(const PpoConfig& config);
+  const PpoConfig& config() const { return config_; }
+  void beginEpisode(const Frame& first);
+  /// Samples an action from the policy (explore = false: the most probable action, nothing
+  /// recorded). Throws Error when the rollout is full (call update()).
+  int act(bool explore = true);
+  /// Records reward and terminal flag of the last sampled action and pushes the next frame.
+  void observe(int action, float reward, bool terminal, const Frame& next);
+  bool rolloutFull() const { return static_cast<int>(steps_.size()) >= config_.horizon; }
+  /// GAE on the rollout, then `epochs` passes of shuffled minibatches; clears the rollout.
+  PpoStats update();
+  const Network<float>& network() const { return net_; }
+  /// Policy probabilities (A, 1) of the last act().
+  const Vector<float>& lastProbabilities() const { return probs_; }
+  void saveModel(const std::string& path) const;
+
+ private:
+  struct Step {
+    int action;
+    float logp, value, reward;
+    bool terminal, episode_end;
+    float bootstrap;  // value of the next frame when the episode ended without a terminal state
+  };
+  void finishEpisodeBootstrap();
+  PpoConfig config_;
+  Network<float> net_;
+  Optimizer opt_;
+  ActionSelector sel_;
+  Rng rng_;
+  std::vector<Step> steps_;
+  std::vector<std::uint8_t> maps_;  // per step: historyFrames() maps (the policy's input)
+  std::vector<float> states_;       // per step: state of the newest frame
+  Vector<float> probs_;
+  bool running_ = false, awaiting_observe_ = false;
+  Workspace<float> ws_;
+};
+
+}  // namespace drqn::rl
