@@ -177,6 +177,7 @@ UpdateStats DqnAgent::update() {
   st.grad_norm = config_.grad_clip > 0 ? clipGradNorm(params, config_.grad_clip) : gradNorm(params);
   opt_.step(params);
   ++updates_;
+  sel_.invalidate();  // cached per-frame LSTM states were computed with the old weights
   if (config_.tau > 0)
     target_.blendFrom(online_, static_cast<float>(config_.tau));
   else if (updates_ % config_.target_period == 0)

@@ -239,7 +239,9 @@ void Conv2d<S>::backward(const Eigen::Ref<const Matrix<S>>& in, const Eigen::Ref
     }
   };
   if (nt > 1) {
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    // Static schedule: which chunks a thread sums into its partial gradient is fixed, so the
+    // result is bit-identical from run to run (a dynamic schedule reorders the float sums).
+#pragma omp parallel for num_threads(nt) schedule(static, 1)
     for (Eigen::Index ci = 0; ci < nchunks; ++ci) body(ci, omp_get_thread_num());
   } else {
     for (Eigen::Index ci = 0; ci < nchunks; ++ci) body(ci, 0);

@@ -422,6 +422,94 @@ void Network<S>::backward(Workspace<S>& ws, const Matrix<S>& d_out, const Matrix
 }
 
 template <typename S>
+void Network<S>::windowStep(WindowState<S>& st, bool commit) const {
+  if (config_.lstm_hidden == 0) throw ConfigError("windowStep: the network has no LSTM");
+  const Eigen::Index H = config_.lstm_hidden, K = config_.unroll - 1;
+  Workspace<S>& ws = st.ws;
+  const S slope = static_cast<S>(config_.leaky_slope);
+  if (st.h.rows() != H || st.h.cols() != K) {
+    st.h.setZero(H, K);
+    st.c.setZero(H, K);
+    st.valid = 0;
+  }
+  st.h_new.resize(H, K);
+  st.c_new.resize(H, K);
+  // trunk on the new step
+  ws.conv.resize(convs_.size());
+  for (std::size_t i = 0; i < convs_.size(); ++i) {
+    convs_[i].forward(i == 0 ? ws.maps : ws.conv[i - 1], ws.conv[i], ws.scratch);
+    activate<S>(config_.activation, slope, ws.conv[i]);
+  }
+  if (config_.state_dim > 0) {
+    state_.forward(ws.states, ws.state_feat);
+    activate<S>(config_.activation, slope, ws.state_feat);
+    TileAdd<S>::forward(ws.conv.back(), ws.state_feat, ws.fused);
+  } else {
+    ws.fused = ws.conv.back();
+  }
+  // gates of the new step: x part once, recurrent part for every carried k-step state at once
+  st.gx.resize(4 * H, 1);
+  detail::gemm(st.gx, lstm_.wx().value, ws.fused);
+  st.gx += lstm_.bias().value;
+  const int carried = std::min<int>(st.valid, static_cast<int>(K));
+  if (carried > 0) {
+    st.rec.resize(4 * H, carried);
+    detail::gemm(st.rec, lstm_.wh().value, st.h.leftCols(carried));
+  }
+  // one LSTM cell step: gates z (4H) and previous cell state (null: zero) → h, c
+  auto cell = [&](const S* cprev, S* hout, S* cout) {
+    auto zi = st.z.topRows(H).array(), zf = st.z.middleRows(H, H).array();
+    auto zg = st.z.middleRows(2 * H, H).array(), zo = st.z.bottomRows(H).array();
+    zi = ((-zi).exp() + S(1)).inverse();
+    zf = ((-zf).exp() + S(1)).inverse();
+    zg = zg.tanh();
+    zo = ((-zo).exp() + S(1)).inverse();
+    Eigen::Map<Vector<S>> c(cout, H), h(hout, H);
+    if (cprev)
+      c = (zf * Eigen::Map<const Vector<S>>(cprev, H).array() + zi * zg).matrix();
+    else
+      c = (zi * zg).matrix();
+    h = (zo * c.array().tanh()).matrix();
+  };
+  // k-step states ending at the new step: s_1 from zero, s_{k+1} from the carried s_k
+  st.hh.resize(H, 1);
+  st.cc.resize(H, 1);
+  const int steps = carried + 1;
+  for (int k = 1; k <= steps; ++k) {
+    if (k == 1)
+      st.z = st.gx;
+    else
+      st.z = st.gx + st.rec.col(k - 2);
+    S* hout = k <= K ? st.h_new.col(k - 1).data() : st.hh.data();
+    S* cout = k <= K ? st.c_new.col(k - 1).data() : st.cc.data();
+    cell(k == 1 ? nullptr : st.c.col(k - 2).data(), hout, cout);
+  }
+  st.pending = steps;
+  // the window output is the T-step state (or, before T−1 steps are carried, the longest one)
+  if (steps == K + 1)
+    ws.features = st.hh;
+  else
+    ws.features = st.h_new.col(steps - 1);
+  ws.fc.resize(fc_.size());
+  for (std::size_t i = 0; i < fc_.size(); ++i) {
+    fc_[i].forward(i == 0 ? ws.features : ws.fc[i - 1], ws.fc[i]);
+    activate<S>(config_.activation, slope, ws.fc[i]);
+  }
+  const Matrix<S>& top = fc_.empty() ? ws.features : ws.fc.back();
+  if (config_.kind == NetworkKind::ActorCritic) {
+    head_a_.forward(top, ws.out);
+    head_v_.forward(top, ws.value);
+  } else if (config_.dueling) {
+    head_v_.forward(top, ws.value);
+    head_a_.forward(top, ws.adv);
+    Dueling<S>::forward(ws.value, ws.adv, ws.out);
+  } else {
+    head_a_.forward(top, ws.out);
+  }
+  if (commit) st.commit();
+}
+
+template <typename S>
 void Network<S>::finalState(const Workspace<S>& ws, Matrix<S>& h, Matrix<S>& c) const {
   if (config_.lstm_hidden == 0) throw ConfigError("finalState: the network has no LSTM");
   h = ws.lstm.h.rightCols(ws.batch);
@@ -470,6 +558,8 @@ void encodeMaps(const std::uint8_t* const* frames, int channels, int height, int
 }
 
 template struct Workspace<float>;
+template struct WindowState<float>;
+template struct WindowState<double>;
 template struct Workspace<double>;
 template class Network<float>;
 template class Network<double>;

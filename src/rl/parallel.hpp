@@ -42,10 +42,14 @@ void gemm(Dst&& dst, const A& a, const B& b, bool accumulate = false) {
     // saves once the machine is busy (a descheduled worker stalls the whole region).
     if (n <= 4 && m >= 64) {
       if (!accumulate) dst.setZero();
-      for (Eigen::Index p = 0; p < k; ++p) {
-        const auto col = a.col(p);
-        for (Eigen::Index j = 0; j < n; ++j) dst.col(j) += col * b(p, j);
+      Eigen::Index p = 0;
+      for (; p + 4 <= k; p += 4) {  // four columns of a per pass over dst
+        const auto c0 = a.col(p), c1 = a.col(p + 1), c2 = a.col(p + 2), c3 = a.col(p + 3);
+        for (Eigen::Index j = 0; j < n; ++j)
+          dst.col(j) += c0 * b(p, j) + c1 * b(p + 1, j) + c2 * b(p + 2, j) + c3 * b(p + 3, j);
       }
+      for (; p < k; ++p)
+        for (Eigen::Index j = 0; j < n; ++j) dst.col(j) += a.col(p) * b(p, j);
       return;
     }
   }

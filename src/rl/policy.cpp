@@ -12,6 +12,9 @@ ActionSelector::ActionSelector(const NetworkConfig& config, bool carry_state)
   if (carry_ && config.lstm_hidden == 0) throw ConfigError("ActionSelector: carry mode needs an LSTM network");
   const int steps = carry_ ? 1 : config.unroll;
   ws_.resizeInput(config.frames_per_step * config.map_height * config.map_width, config.state_dim, steps, 1);
+  incremental_ = !carry_ && config.lstm_hidden > 0 && config.unroll > 1;
+  if (incremental_)
+    wst_.ws.resizeInput(config.frames_per_step * config.map_height * config.map_width, config.state_dim, 1, 1);
   if (config.lstm_hidden > 0) {
     h_.setZero(config.lstm_hidden, 1);
     c_.setZero(config.lstm_hidden, 1);
@@ -20,7 +23,24 @@ ActionSelector::ActionSelector(const NetworkConfig& config, bool carry_state)
   }
 }
 
+void ActionSelector::fillStep(int first_frame) {
+  fillSample<float>(
+      cfg_, 1, 1, 0, [&](int j) { return hist_.map(first_frame + j); },
+      [&](int j) { return hist_.state(first_frame + j); }, wst_.ws);
+}
+
+void ActionSelector::prime(const Network<float>& net) {
+  // k-step states ending at the frame before the newest: step through window steps 0 … T−2
+  wst_.valid = 0;
+  for (int s = 0; s + 1 < cfg_.unroll; ++s) {
+    fillStep(s);
+    net.windowStep(wst_, true);
+  }
+  primed_ = true;
+}
+
 void ActionSelector::reset(const Frame& first) {
+  primed_ = false;
   hist_.reset(first);
   h_.setZero();
   c_.setZero();
@@ -34,12 +54,23 @@ void ActionSelector::push(const Frame& next, const Network<float>& net) {
     h_ = h_next_;
     c_ = c_next_;
   }
+  if (incremental_ && primed_) {
+    if (!evaluated_) evaluate(net);
+    wst_.commit();
+  }
   hist_.push(next);
   evaluated_ = false;
 }
 
 const Matrix<float>& ActionSelector::evaluate(const Network<float>& net) {
   const detail::SequentialScope sequential;
+  if (incremental_) {
+    if (!primed_) prime(net);
+    fillStep(cfg_.unroll - 1);
+    net.windowStep(wst_, false);
+    evaluated_ = true;
+    return wst_.ws.out;
+  }
   const int steps = carry_ ? 1 : cfg_.unroll;
   const int offset = hist_.frames() - (steps + cfg_.frames_per_step - 1);  // carry: newest C frames
   fillSample<float>(

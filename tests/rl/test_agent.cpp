@@ -283,29 +283,33 @@ TEST(DqnAgent, WrongSizeObservationThrows) {
   }
 }
 
-TEST(QPolicy, MatchesTheFullWindowForward) {
+TEST(QPolicy, MatchesTheFullWindowForwardAtEveryStep) {
+  // The policy evaluates windows incrementally; compare with forward() over each full window
+  // (first frame repeated at the start), over two episodes.
   NetworkConfig n = memoryConfig(true, 1).network;
   Network<float> net(n, 4);
   QPolicy policy(net);
-  Memory env(2);
-  std::vector<std::vector<std::uint8_t>> maps;
-  std::vector<std::vector<float>> states;
-  Frame f = env.reset();
-  for (int t = 0; t < 3; ++t) {
-    maps.emplace_back(f.map, f.map + 36);
-    states.emplace_back(f.state, f.state + 1);
-    policy.act(f);
-    bool done;
-    env.step(0, done);
-    f = env.frame();
+  Rng rng(2);
+  for (int episode = 0; episode < 2; ++episode) {
+    policy.reset();
+    std::vector<std::vector<std::uint8_t>> maps;
+    std::vector<float> states;
+    for (int t = 0; t < 7; ++t) {
+      std::vector<std::uint8_t> m(36);
+      for (auto& v : m) v = static_cast<std::uint8_t>(64 * rng.uniformInt(4));
+      float st = static_cast<float>(rng.uniform());
+      maps.push_back(m);
+      states.push_back(st);
+      policy.act(Frame{maps.back().data(), 36, &states.back(), 1});
+      Workspace<float> ws;
+      ws.resizeInput(36, 1, 3, 1);
+      for (int s = 0; s < 3; ++s) {
+        const int f = std::max(0, t - 2 + s);
+        for (int p = 0; p < 36; ++p) ws.maps(p, s) = maps[static_cast<std::size_t>(f)][static_cast<std::size_t>(p)] / 255.0f;
+        ws.states(0, s) = states[static_cast<std::size_t>(f)];
+      }
+      net.forward(ws, 1);
+      EXPECT_LT((ws.out - policy.qValues()).cwiseAbs().maxCoeff(), 1e-5f) << "episode " << episode << " step " << t;
+    }
   }
-  // window [f0, f1, f2] by hand
-  Workspace<float> ws;
-  ws.resizeInput(36, 1, 3, 1);
-  for (int t = 0; t < 3; ++t) {
-    for (int p = 0; p < 36; ++p) ws.maps(p, t) = maps[t][p] / 255.0f;
-    ws.states(0, t) = states[t][0];
-  }
-  net.forward(ws, 1);
-  EXPECT_LT((ws.out - policy.qValues()).cwiseAbs().maxCoeff(), 1e-6f);
 }

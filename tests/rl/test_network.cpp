@@ -128,8 +128,8 @@ TEST_P(NetworkGradient, MatchesCentralDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, NetworkGradient, ::testing::Range(0, 6), [](const auto& info) {
-  return std::string(cases()[static_cast<std::size_t>(info.param)].name);
+INSTANTIATE_TEST_SUITE_P(AllKinds, NetworkGradient, ::testing::Range(0, 6), [](const auto& p) {
+  return std::string(cases()[static_cast<std::size_t>(p.param)].name);
 });
 
 TEST(Network, PaperDrqnGradientSampled) {
@@ -258,8 +258,8 @@ TEST_P(ModelRoundTrip, BitExact) {
   std::remove(path.c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, ModelRoundTrip, ::testing::Range(0, 6), [](const auto& info) {
-  return std::string(cases()[static_cast<std::size_t>(info.param)].name);
+INSTANTIATE_TEST_SUITE_P(AllKinds, ModelRoundTrip, ::testing::Range(0, 6), [](const auto& p) {
+  return std::string(cases()[static_cast<std::size_t>(p.param)].name);
 });
 
 namespace {

@@ -100,7 +100,9 @@ TEST(Replay, EvictionKeepsCapacityAndDropsBrokenWindows) {
   // frames before `oldest` are gone; transitions whose window needs them are invalid
   for (std::uint64_t g = oldest; g + 1 < r.totalFrames(); ++g) {
     const std::uint64_t first = r.windowFrame(g, 3, 0);
-    if (first < oldest) EXPECT_FALSE(r.valid(g)) << g;
+    if (first < oldest) {
+      EXPECT_FALSE(r.valid(g)) << g;
+    }
   }
   EXPECT_FALSE(r.valid(oldest - 1));
   std::vector<TransitionRef> batch;

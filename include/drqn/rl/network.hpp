@@ -5,6 +5,7 @@
 #include "drqn/rl/layers.hpp"
 #include "drqn/rl/tensor.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -95,6 +96,24 @@ struct Workspace {
   void resizeInput(int channels_hw, int state_dim, int steps_, int batch_);
 };
 
+/// State of the incremental batch-1 evaluation of window mode (Network::windowStep).
+template <typename S>
+struct WindowState {
+  Matrix<S> h, c;          ///< (H, T−1): column k−1 = LSTM state after k steps from zero, ending at the last committed frame
+  Matrix<S> h_new, c_new;  ///< same, ending at the frame of the last windowStep
+  int valid = 0;           ///< columns of h/c that are valid
+  int pending = 0;         ///< k-step states computed by the last windowStep
+  Matrix<S> gx, rec, hh, cc, z;  ///< scratch
+  Workspace<S> ws;               ///< batch-1 single-step workspace
+  /// Makes the last windowStep's states the committed ones.
+  void commit() {
+    const Eigen::Index keep = std::min<Eigen::Index>(pending, h.cols());
+    h.leftCols(keep) = h_new.leftCols(keep);
+    c.leftCols(keep) = c_new.leftCols(keep);
+    valid = static_cast<int>(keep);
+  }
+};
+
 /// A network built from a NetworkConfig. Parameter names: conv<i>.weight/bias, state.weight/bias,
 /// lstm.wx/wh/bias, fc<i>.weight/bias, then value.*, advantage.* (dueling), q.* (plain Q) or
 /// policy.*, value.* (actor-critic). Copyable (the target network is a copy).
@@ -137,6 +156,14 @@ class Network {
   /// parameters' gradients; writes the gradient w.r.t. the initial LSTM state if dh0/dc0 given.
   void backward(Workspace<S>& ws, const Matrix<S>& d_out, const Matrix<S>* d_value = nullptr,
                 Matrix<S>* dh0 = nullptr, Matrix<S>* dc0 = nullptr);
+  /// Incremental window mode at batch 1 (LSTM networks): the output for the window of T steps
+  /// ending at a new step — ws.maps/ws.states of `st.ws` hold that one step's input — equals
+  /// forward() over the whole window with a zero initial state, but reuses the k-step states
+  /// kept from the previous step: one pass over the input weights for the new step and one over
+  /// the recurrent weights for all T−1 carried states. Result in st.ws.out (and st.ws.value).
+  /// commit: make the new step the last committed one (st.valid grows up to T−1).
+  void windowStep(WindowState<S>& st, bool commit) const;
+
   /// Final LSTM state (lstm_hidden, B) of the last forward on ws (throws if there is no LSTM).
   void finalState(const Workspace<S>& ws, Matrix<S>& h, Matrix<S>& c) const;
 

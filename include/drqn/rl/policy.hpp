@@ -8,7 +8,9 @@
 namespace drqn::rl {
 
 /// Evaluates a network on the current frame history at batch 1.
-/// Window mode (the paper): every step sees the last T frames with a zero initial LSTM state.
+/// Window mode (the paper): every step sees the last T frames with a zero initial LSTM state;
+/// for an LSTM network this is computed incrementally (Network::windowStep), the same values
+/// for a third of the weight traffic.
 /// Carry mode (R2D2 acting, LSTM networks only): every step sees only the newest frame and the
 /// LSTM state carried over from the previous step of the episode.
 class ActionSelector {
@@ -23,15 +25,21 @@ class ActionSelector {
   /// dueling value. Does not allocate once warm.
   const Matrix<float>& evaluate(const Network<float>& net);
   /// The critic (actor-critic) or dueling value of the last evaluate().
-  float value() const { return ws_.value.size() ? ws_.value(0, 0) : 0.0f; }
+  float value() const {
+    const Matrix<float>& v = incremental_ ? wst_.ws.value : ws_.value;
+    return v.size() ? v(0, 0) : 0.0f;
+  }
   /// Output of the last evaluate() (A, 1).
-  const Matrix<float>& output() const { return ws_.out; }
+  const Matrix<float>& output() const { return incremental_ ? wst_.ws.out : ws_.out; }
   /// argmax of evaluate() (lowest index on ties).
   int greedy(const Network<float>& net);
   /// Carry mode: LSTM state before the newest frame (lstm_hidden, 1); zeros in window mode.
   const Matrix<float>& stateH() const { return h_; }
   const Matrix<float>& stateC() const { return c_; }
   bool carryState() const { return carry_; }
+  /// Forget cached per-frame LSTM states (call after the network's weights changed); the
+  /// next evaluate() recomputes them from the history.
+  void invalidate() { primed_ = false; }
   const FrameHistory& history() const { return hist_; }
 
  private:
@@ -41,6 +49,11 @@ class ActionSelector {
   Workspace<float> ws_;
   Matrix<float> h_, c_, h_next_, c_next_;
   bool evaluated_ = false;
+  // window mode with an LSTM: incremental evaluation (Network::windowStep)
+  bool incremental_ = false, primed_ = false;
+  WindowState<float> wst_;
+  void prime(const Network<float>& net);
+  void fillStep(int first_frame);
 };
 
 /// A trained Q-network that picks greedy actions (what drqn-eval runs). Owns its network.
