@@ -133,13 +133,13 @@ PpoStats PpoAgent::update() {
   const NetworkConfig& n = config_.network;
   const int H = n.historyFrames();
   const std::size_t hw = static_cast<std::size_t>(n.map_height) * n.map_width;
-  const int A = n.num_actions;
   std::vector<int> order(static_cast<std::size_t>(N));
   std::iota(order.begin(), order.end(), 0);
   PpoStats st;
   int batches = 0;
   Matrix<float> dlogits, dvalue;
-  Vector<float> p;
+  std::vector<int> acts;
+  Vector<float> old_lp, a_hat, rets;
   for (int e = 0; e < config_.epochs; ++e) {
     for (int i = N - 1; i > 0; --i) std::swap(order[static_cast<std::size_t>(i)], order[rng_.uniformInt(static_cast<std::uint64_t>(i) + 1)]);
     for (int b0 = 0; b0 < N; b0 += config_.minibatch) {
@@ -153,49 +153,30 @@ PpoStats PpoAgent::update() {
             [&](int) { return states_.data() + idx * static_cast<std::size_t>(n.state_dim); }, ws_);
       }
       net_.forward(ws_, B);
-      dlogits.resize(A, B);
-      dvalue.resize(1, B);
-      double pl = 0, vl = 0, ent = 0, kl = 0, clipped = 0;
+      acts.resize(static_cast<std::size_t>(B));
+      old_lp.resize(B);
+      a_hat.resize(B);
+      rets.resize(B);
       for (int b = 0; b < B; ++b) {
         const std::size_t idx = static_cast<std::size_t>(order[static_cast<std::size_t>(b0 + b)]);
-        const Step& s = steps_[idx];
-        softmax(ws_.out, b, p);
-        const float logp = std::log(std::max(p(s.action), 1e-30f));
-        const float ratio = std::exp(logp - s.logp);
-        const float a_hat = adv(static_cast<Eigen::Index>(idx));
-        const float unclipped = ratio * a_hat;
-        const float clip_r = std::clamp(ratio, static_cast<float>(1 - config_.clip), static_cast<float>(1 + config_.clip));
-        const bool use_unclipped = unclipped <= clip_r * a_hat;
-        pl += -std::min(unclipped, clip_r * a_hat);
-        clipped += use_unclipped ? 0 : 1;
-        kl += s.logp - logp;
-        const Vector<float> logp_all = (p.array().max(1e-30f)).log();
-        const float h = -(p.array() * logp_all.array()).sum();
-        ent += h;
-        // d/dlogits of −min(r·Â, clip(r)·Â): −Â·r·(onehot − p) when the unclipped term is active
-        auto d = dlogits.col(b);
-        d.setZero();
-        if (use_unclipped) {
-          d = (a_hat * ratio) * p;
-          d(s.action) -= a_hat * ratio;
-        }
-        // d/dlogits of −c·H = c·p ⊙ (log p + H)
-        d.array() += static_cast<float>(config_.entropy_coef) * p.array() * (logp_all.array() + h);
-        d /= static_cast<float>(B);
-        const float verr = ws_.value(0, b) - ret(static_cast<Eigen::Index>(idx));
-        vl += verr * verr;
-        dvalue(0, b) = static_cast<float>(2 * config_.value_coef) * verr / static_cast<float>(B);
+        acts[static_cast<std::size_t>(b)] = steps_[idx].action;
+        old_lp(b) = steps_[idx].logp;
+        a_hat(b) = adv(static_cast<Eigen::Index>(idx));
+        rets(b) = ret(static_cast<Eigen::Index>(idx));
       }
+      PpoStats mb;
+      ppoLoss<float>(ws_.out, ws_.value, acts, old_lp, a_hat, rets, config_.clip, config_.value_coef,
+                     config_.entropy_coef, dlogits, dvalue, &mb);
       net_.zeroGrad();
       net_.backward(ws_, dlogits, &dvalue);
       auto params = net_.parameters();
       if (config_.grad_clip > 0) clipGradNorm(params, config_.grad_clip);
       opt_.step(params);
-      st.policy_loss += pl / B;
-      st.value_loss += vl / B;
-      st.entropy += ent / B;
-      st.approx_kl += kl / B;
-      st.clip_fraction += clipped / B;
+      st.policy_loss += mb.policy_loss / B;
+      st.value_loss += mb.value_loss / B;
+      st.entropy += mb.entropy / B;
+      st.approx_kl += mb.approx_kl / B;
+      st.clip_fraction += mb.clip_fraction / B;
       ++batches;
     }
   }
@@ -210,6 +191,63 @@ PpoStats PpoAgent::update() {
   awaiting_observe_ = false;
   return st;
 }
+
+template <typename S>
+S ppoLoss(const Matrix<S>& logits, const Matrix<S>& value, const std::vector<int>& actions,
+          const Vector<S>& old_logp, const Vector<S>& adv, const Vector<S>& returns, double clip,
+          double value_coef, double entropy_coef, Matrix<S>& dlogits, Matrix<S>& dvalue, PpoStats* stats) {
+  const Eigen::Index A = logits.rows(), B = logits.cols();
+  if (value.cols() != B || static_cast<Eigen::Index>(actions.size()) != B || old_logp.size() != B ||
+      adv.size() != B || returns.size() != B)
+    throw ShapeError("ppoLoss: inconsistent batch sizes");
+  dlogits.resize(A, B);
+  dvalue.resize(1, B);
+  S total = 0;
+  Vector<S> p(A), logp_all(A);
+  for (Eigen::Index b = 0; b < B; ++b) {
+    const int a = actions[static_cast<std::size_t>(b)];
+    if (a < 0 || a >= A) throw ShapeError("ppoLoss: action out of range");
+    const S mx = logits.col(b).maxCoeff();
+    p = (logits.col(b).array() - mx).exp();
+    const S z = p.sum();
+    p /= z;
+    logp_all = logits.col(b).array() - mx - std::log(z);
+    const S ratio = std::exp(logp_all(a) - old_logp(b));
+    const S unclipped = ratio * adv(b);
+    const S clipped_ratio = std::clamp(ratio, static_cast<S>(1 - clip), static_cast<S>(1 + clip));
+    const bool use_unclipped = unclipped <= clipped_ratio * adv(b);
+    const S h = -(p.array() * logp_all.array()).sum();
+    const S verr = value(0, b) - returns(b);
+    total += -std::min(unclipped, clipped_ratio * adv(b)) + static_cast<S>(value_coef) * verr * verr -
+             static_cast<S>(entropy_coef) * h;
+    // d/dlogits of −min(r·Â, clip(r)·Â): −Â·r·(onehot − p) when the unclipped term is active
+    auto d = dlogits.col(b);
+    d.setZero();
+    if (use_unclipped) {
+      d = (adv(b) * ratio) * p;
+      d(a) -= adv(b) * ratio;
+    }
+    // d/dlogits of −c·H = c·p ⊙ (log p + H)
+    d.array() += static_cast<S>(entropy_coef) * p.array() * (logp_all.array() + h);
+    d /= static_cast<S>(B);
+    dvalue(0, b) = static_cast<S>(2 * value_coef) * verr / static_cast<S>(B);
+    if (stats) {
+      stats->policy_loss += static_cast<double>(-std::min(unclipped, clipped_ratio * adv(b)));
+      stats->value_loss += static_cast<double>(verr * verr);
+      stats->entropy += static_cast<double>(h);
+      stats->approx_kl += static_cast<double>(old_logp(b) - logp_all(a));
+      stats->clip_fraction += use_unclipped ? 0.0 : 1.0;
+    }
+  }
+  return total / static_cast<S>(B);
+}
+
+template float ppoLoss<float>(const Matrix<float>&, const Matrix<float>&, const std::vector<int>&,
+                              const Vector<float>&, const Vector<float>&, const Vector<float>&, double, double,
+                              double, Matrix<float>&, Matrix<float>&, PpoStats*);
+template double ppoLoss<double>(const Matrix<double>&, const Matrix<double>&, const std::vector<int>&,
+                                const Vector<double>&, const Vector<double>&, const Vector<double>&, double, double,
+                                double, Matrix<double>&, Matrix<double>&, PpoStats*);
 
 void PpoAgent::saveModel(const std::string& path) const { rl::saveModel(net_, path, "agent=ppo\n"); }
 

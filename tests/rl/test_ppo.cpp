@@ -1,6 +1,8 @@
 // PPO: the policy gradient of the clipped objective, and learning a contextual bandit.
 #include "drqn/rl/ppo_agent.hpp"
 
+#include "gradcheck.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace drqn::rl;
@@ -57,6 +59,32 @@ double greedySuccess(PpoAgent& agent, std::uint64_t seed) {
 }
 
 }  // namespace
+
+TEST(Ppo, LossGradientMatchesCentralDifferences) {
+  using drqn::rl::test::Md;
+  Rng rng(17);
+  const int A = 5, B = 6;
+  Md logits = drqn::rl::test::randomMatrix(A, B, rng, 2.0), value = drqn::rl::test::randomMatrix(1, B, rng);
+  std::vector<int> actions(B);
+  Vector<double> old_logp(B), adv(B), ret(B);
+  for (int b = 0; b < B; ++b) {
+    actions[static_cast<std::size_t>(b)] = static_cast<int>(rng.uniformInt(A));
+    // old log-probabilities around the current ones: ratios inside and outside [1 − ε, 1 + ε]
+    const double lse = std::log((logits.col(b).array() - logits.col(b).maxCoeff()).exp().sum()) + logits.col(b).maxCoeff();
+    old_logp(b) = logits(actions[static_cast<std::size_t>(b)], b) - lse + (b % 3 - 1) * 0.5;
+    adv(b) = (b % 2 ? 1.0 : -1.0) * (0.5 + rng.uniform());
+    ret(b) = rng.normal();
+  }
+  Md dl, dv, dl2, dv2;
+  auto loss = [&] { return ppoLoss<double>(logits, value, actions, old_logp, adv, ret, 0.2, 0.5, 0.01, dl2, dv2); };
+  ppoLoss<double>(logits, value, actions, old_logp, adv, ret, 0.2, 0.5, 0.01, dl, dv);
+  EXPECT_LT(drqn::rl::test::checkGradient(logits, dl, loss, rng), 1e-4);
+  EXPECT_LT(drqn::rl::test::checkGradient(value, dv, loss, rng), 1e-4);
+  PpoStats st;
+  ppoLoss<double>(logits, value, actions, old_logp, adv, ret, 0.2, 0.5, 0.01, dl, dv, &st);
+  EXPECT_GT(st.clip_fraction, 0.0);  // some samples are clipped, so both branches are covered
+  EXPECT_LT(st.clip_fraction, B);
+}
 
 TEST(Ppo, ImprovesAContextualBandit) {
   PpoAgent agent(banditConfig());

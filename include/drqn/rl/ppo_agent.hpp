@@ -33,6 +33,15 @@ struct PpoStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
 };
 
+/// PPO objective on a minibatch of B samples and its gradient:
+///   L = mean_b[ −min(r_b·Â_b, clip(r_b, 1−ε, 1+ε)·Â_b) + c_v·(V_b − R_b)² − c_e·H(π_b) ],
+/// r_b = π(a_b)/π_old(a_b). logits (A, B), value (1, B); actions, old_logp, adv, returns (B).
+/// Writes dlogits (A, B), dvalue (1, B); adds diagnostics to `stats` (summed, not averaged).
+template <typename S>
+S ppoLoss(const Matrix<S>& logits, const Matrix<S>& value, const std::vector<int>& actions,
+          const Vector<S>& old_logp, const Vector<S>& adv, const Vector<S>& returns, double clip,
+          double value_coef, double entropy_coef, Matrix<S>& dlogits, Matrix<S>& dvalue, PpoStats* stats = nullptr);
+
 /// Loop: beginEpisode(f0); a = act(); …; observe(a, r, terminal, f1); when rolloutFull(): update().
 class PpoAgent {
  public:
