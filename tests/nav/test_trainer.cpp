@@ -1,0 +1,148 @@
+#include "drqn/nav/trainer.hpp"
+
+#include "drqn/rl/serialize.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+namespace drqn::nav {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrainConfig tinyConfig() {
+  return TrainConfig::load(std::string(DRQN_SOURCE_DIR) + "/data/configs/tiny.yaml");
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("drqn_test_trainer_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string bytesOf(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+TEST(TrainConfig, TinyConfigLoads) {
+  const TrainConfig c = tinyConfig();
+  EXPECT_EQ(c.agent.network.lstm_hidden, 64);
+  EXPECT_EQ(c.train.num_envs, 4);
+  EXPECT_DOUBLE_EQ(c.train.reward_scale, 0.01);
+}
+
+TEST(TrainConfig, BadValuesNameTheKey) {
+  auto message = [](const std::string& yaml) {
+    try {
+      TrainConfig::fromYaml(YAML::Load(yaml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{agent: {learning_rte: 0.1}}").find("agent.learning_rte"), std::string::npos);
+  EXPECT_NE(message("{agent: {learning_rate: -0.1}}").find("agent.learning_rate"), std::string::npos);
+  EXPECT_NE(message("{agent: {batch_size: 0}}").find("agent.batch_size"), std::string::npos);
+  EXPECT_NE(message("{agent: {batch_size: 64, replay_capacity: 10}}").find("agent.replay_capacity"),
+            std::string::npos);
+  EXPECT_NE(message("{agent: {gamma: fast}}").find("agent.gamma"), std::string::npos);
+  EXPECT_NE(message("{train: {num_envs: 0}}").find("train.num_envs"), std::string::npos);
+  EXPECT_NE(message("{network: resnet}").find("network"), std::string::npos);
+  EXPECT_NE(message("{speed: 3}").find("speed"), std::string::npos);
+  EXPECT_NE(message("{env: {max_stepz: 3}}").find("max_stepz"), std::string::npos);
+}
+
+TEST(Trainer, RefusesToOverwriteARun) {
+  TrainConfig c = tinyConfig();
+  c.train.total_env_steps = 8;
+  c.train.eval_every = 0;
+  const fs::path dir = freshDir("overwrite");
+  {
+    Trainer t(c, dir.string(), false);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+  }
+  EXPECT_THROW(Trainer(c, dir.string(), false), Error);
+  EXPECT_THROW(Trainer(c, freshDir("nothing").string(), true), Error);
+}
+
+TEST(Trainer, ResumeGivesTheSameWeightsAsAStraightRun) {
+  TrainConfig c = tinyConfig();
+  c.train.learning_starts = 40;
+  c.train.eval_every = 0;
+  c.train.total_env_steps = 240;
+  std::atomic<bool> stop{false};
+  const fs::path straight = freshDir("straight"), split = freshDir("split");
+  {
+    Trainer t(c, straight.string(), false);
+    t.run(stop, {});
+    t.agent().saveModel((straight / "final.bin").string());
+  }
+  {
+    TrainConfig half = c;
+    half.train.total_env_steps = 120;
+    Trainer t(half, split.string(), false);
+    t.run(stop, {});
+  }
+  {
+    Trainer t(c, split.string(), true);
+    t.run(stop, {});
+    t.agent().saveModel((split / "final.bin").string());
+    EXPECT_EQ(t.progress().env_steps, 240);
+  }
+  EXPECT_EQ(bytesOf(straight / "final.bin"), bytesOf(split / "final.bin"));
+  EXPECT_EQ(bytesOf(straight / "log.csv"), bytesOf(split / "log.csv"));
+}
+
+TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
+  TrainConfig c = tinyConfig();
+  c.train.total_env_steps = 8;
+  c.train.eval_every = 0;
+  const fs::path dir = freshDir("arch");
+  {
+    Trainer t(c, dir.string(), false);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+  }
+  TrainConfig other = c;
+  other.agent.network.lstm_hidden = 32;
+  try {
+    Trainer t(other, dir.string(), true);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.bin"), std::string::npos) << e.what();
+  }
+}
+
+// Seconds of training on the easiest level lift the held-out success rate well above the
+// untrained network's, on the same held-out episodes.
+TEST(Trainer, ShortRunImprovesHeldOutSuccess) {
+  TrainConfig c = tinyConfig();
+  c.train.total_env_steps = 3000;
+  c.train.eval_every = 3000;
+  sim::EnvConfig eval_env = c.env;
+  eval_env.scenario.level = 0;
+  EvalOptions opt;
+  opt.episodes = c.train.eval_episodes;
+  opt.first_seed = c.train.eval_seed;
+  opt.threads = 2;
+  const ModelPolicy untrained(rl::Network<float>(c.agent.network, c.seed));
+  const double before = summarize("before", runEpisodes(eval_env, untrained, opt)).success_rate;
+  const fs::path dir = freshDir("improve");
+  Trainer t(c, dir.string(), false);
+  std::atomic<bool> stop{false};
+  t.run(stop, {});
+  ASSERT_FALSE(t.evaluations().empty());
+  const double after = t.evaluations().back().metrics.success_rate;
+  EXPECT_GE(after, before + 0.3) << "before " << before << ", after " << after;
+  EXPECT_GE(after, 0.8);
+  EXPECT_TRUE(fs::exists(dir / "model.bin"));
+  EXPECT_TRUE(fs::exists(dir / "curve.png"));
+}
+
+}  // namespace
+}  // namespace drqn::nav
