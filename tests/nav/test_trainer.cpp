@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 namespace drqn::nav {
 namespace {
@@ -95,7 +96,14 @@ TEST(Trainer, ResumeGivesTheSameWeightsAsAStraightRun) {
     EXPECT_EQ(t.progress().env_steps, 240);
   }
   EXPECT_EQ(bytesOf(straight / "final.bin"), bytesOf(split / "final.bin"));
-  EXPECT_EQ(bytesOf(straight / "log.csv"), bytesOf(split / "log.csv"));
+  // The same episodes in the log (all columns but the wall time).
+  auto withoutWallTime = [](const std::string& csv) {
+    std::string out;
+    std::istringstream lines(csv);
+    for (std::string line; std::getline(lines, line);) out += line.substr(0, line.rfind(',')) + "\n";
+    return out;
+  };
+  EXPECT_EQ(withoutWallTime(bytesOf(straight / "log.csv")), withoutWallTime(bytesOf(split / "log.csv")));
 }
 
 TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
