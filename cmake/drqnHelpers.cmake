@@ -4,7 +4,9 @@
 function(drqn_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
   if(DRQN_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
+    # GCC 12 reports false "may be used uninitialized" inside libstdc++ and its own intrinsics
+    # headers (more so with sanitizers): kept as a warning, not an error.
+    target_compile_options(${target} PRIVATE -Werror -Wno-error=maybe-uninitialized)
   endif()
 endfunction()
 

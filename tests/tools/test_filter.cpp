@@ -6,7 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cstdio>
 
 namespace {
 
@@ -49,8 +49,19 @@ TEST(DrqnFilter, TimingLineFormat) {
   const auto d = freshDir("timing");
   const auto r = run(kExe + " --timing --repeat 3 " + kSample + " " + (d / "o.pcd").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::regex line(R"(timing: voxel=[0-9.]+ sor=[0-9.]+ height=[0-9.]+ total=[0-9.]+\n)");
-  EXPECT_TRUE(std::regex_search(r.output, line)) << r.output;
+  const auto at = r.output.find("timing: ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  double voxel = -1, sor = -1, height = -1, total = -1;
+  char end = 0;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + at, "timing: voxel=%lf sor=%lf height=%lf total=%lf%c", &voxel,
+                        &sor, &height, &total, &end),
+            5)
+      << r.output;
+  EXPECT_EQ(end, '\n');
+  EXPECT_GE(voxel, 0);
+  EXPECT_GE(sor, 0);
+  EXPECT_GE(height, 0);
+  EXPECT_GE(total, voxel);
 }
 
 void expectFailureWithoutOutput(const std::string& args, const std::string& needle) {
