@@ -88,8 +88,11 @@ int main(int argc, char** argv) {
     });
     if (tty) std::fprintf(stderr, "\n");
     const auto p = trainer.progress();
+    const char* how = p.env_steps >= p.total_env_steps ? "finished"
+                      : g_stop ? "interrupted (checkpoint written)"
+                               : "stopped at train.max_wall_s (checkpoint written; --resume continues)";
     std::fprintf(stderr, "%s after %lld environment steps, %lld episodes, %lld updates, level %d, wall %s: %s\n",
-                 g_stop ? "stopped" : "finished", static_cast<long long>(p.env_steps),
+                 how, static_cast<long long>(p.env_steps),
                  static_cast<long long>(p.episodes), static_cast<long long>(p.updates), p.level,
                  clock(p.wall_s).c_str(), out_dir.c_str());
   } catch (const std::exception& e) {

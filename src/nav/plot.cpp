@@ -153,8 +153,11 @@ cv::Mat plotCurves(const std::vector<CurveSeries>& runs, int window, int width, 
               {40, 40, 40}, 1, cv::LINE_AA);
   if (!runs.empty()) {
     const auto& r0 = runs.front();
+    // Episodes begun before a level-up may end after it: mark the first episode of each new level.
+    int highest = r0.levels.empty() ? 0 : r0.levels.front();
     for (std::size_t i = 1; i < r0.levels.size(); ++i) {
-      if (r0.levels[i] == r0.levels[i - 1]) continue;
+      if (r0.levels[i] <= highest) continue;
+      highest = r0.levels[i];
       for (const Panel* p : {&ret, &suc}) {
         const cv::Point a = p->map(r0.steps[i], p->y0), b = p->map(r0.steps[i], p->y1);
         for (int y = b.y; y < a.y; y += 8) cv::line(img, {a.x, y}, {a.x, std::min(a.y, y + 4)}, {0, 140, 255}, 1);
