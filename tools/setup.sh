@@ -54,21 +54,11 @@ fi
 cmake --build "$build_dir" -j "$(nproc)" >"$log" 2>&1 || fail "build"
 
 if ((run_main)); then
-  # The main job: the point-cloud pipeline, the project's filters beside PCL's, on the
-  # synthetic Kinect-like frame and on a real Kinect v1 frame (both in the camera frame).
-  out=$(mktemp -d /tmp/drqn-main.XXXXXX)
-  for sample in kinect_like.pcd kinect_like_80x60.pcd kinect/five_people.pcd; do
-    echo "== $sample (robot frame, voxel 0.05 m -> SOR k=50 1.0σ -> height ≤ 1.35 m)"
-    for impl in drqn pcl; do
-      flag=""
-      [ $impl = pcl ] && flag=--reference-pcl
-      printf '%-5s ' "$impl"
-      "$build_dir/tools/drqn-filter" --camera-frame --timing --repeat 5 $flag \
-        "$root/data/samples/$sample" "$out/$impl.pcd" 2>&1 | tr '\n' ' '
-      echo
-    done
-    cmp -s "$out/drqn.pcd" "$out/pcl.pcd" && echo "      identical output files" ||
-      echo "      outputs differ in bytes (same points within 1e-5: see the tests)"
-  done
-  rm -rf "$out"
+  # The main job: the shipped DRQN model on the three scenario families, 200 episodes each
+  # (seeds 0-199, the same episodes for every method), with the paper's metrics.
+  model=$root/data/models/drqn.bin
+  echo "drqn: evaluating $(basename "$model") on random (final curriculum level), office-like and coffee-like scenarios"
+  "$build_dir/tools/drqn-eval" --model "$model" --scenario all --episodes "${DRQN_EPISODES:-200}" \
+    --json "$build_dir/eval-main.json" --quiet
+  echo "metrics as JSON: $build_dir/eval-main.json (pictures: add --trajectories DIR to drqn-eval)"
 fi
