@@ -13,6 +13,10 @@ endfunction()
 # AddressSanitizer + UndefinedBehaviorSanitizer, applied per target when DRQN_SANITIZE is on.
 function(drqn_sanitize target)
   if(DRQN_SANITIZE)
+    # Under ASan, Eigen switches from malloc to its hand-made aligned allocator, which cannot free
+    # what the (uninstrumented) PCL libraries allocate for the same Eigen-allocated point
+    # vectors, and vice versa. Keep Eigen on plain malloc/free, as in every other build.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)

@@ -112,6 +112,7 @@ Cloud loadPcd(const std::string& path) {
     throw Error(path + ": PCD data is truncated");
   }
   Cloud cloud;
+  if (static_cast<std::uint64_t>(blob.width) * blob.height == 0) return cloud;  // PCL indexes [0]
   pcl::fromPCLPointCloud2(blob, cloud);
   return cloud;
 }

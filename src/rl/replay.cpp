@@ -120,7 +120,7 @@ TensorRecord raw(const std::string& name, DType dt, const std::vector<T>& v) {
   t.dtype = dt;
   t.shape = {static_cast<std::uint64_t>(v.size())};
   t.data.resize(v.size() * sizeof(T));
-  std::memcpy(t.data.data(), v.data(), t.data.size());
+  if (!v.empty()) std::memcpy(t.data.data(), v.data(), t.data.size());
   return t;
 }
 template <typename T>
@@ -129,7 +129,7 @@ void unraw(const Container& c, const std::string& name, DType dt, std::vector<T>
   if (!t) throw FormatError("checkpoint: tensor '" + name + "' missing");
   if (t->dtype != dt || t->data.size() != v.size() * sizeof(T))
     throw FormatError("checkpoint: tensor '" + name + "' does not match the replay configuration");
-  std::memcpy(v.data(), t->data.data(), t->data.size());
+  if (!v.empty()) std::memcpy(v.data(), t->data.data(), t->data.size());
 }
 }  // namespace
 
