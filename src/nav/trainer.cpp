@@ -140,6 +140,12 @@ Trainer::~Trainer() = default;
 
 const rl::DqnAgent& Trainer::agent() const { return *agent_; }
 
+double Trainer::epsilon() const {
+  const auto& a = config_.agent;
+  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
+  return a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+}
+
 void Trainer::startEpisode(EnvSlot& s) {
   s.level = level_;
   s.env.setLevel(level_);
@@ -153,9 +159,7 @@ void Trainer::startEpisode(EnvSlot& s) {
 
 void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) {
   const auto& net = config_.agent.network;
-  const auto& a = config_.agent;
-  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
-  const double eps = a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+  const double eps = epsilon();
   for (std::size_t i = begin; i < end; i += stride) {
     EnvSlot& s = *slots_[i];
     const bool explore = s.rng.uniform() < eps;
@@ -201,9 +205,7 @@ void Trainer::finishEpisode(EnvSlot& s) {
   log.episode_return = s.done_ret;
   log.success = s.success, log.collision = s.collision, log.timeout = s.timeout;
   log.length = static_cast<int>(steps);
-  const auto& a = config_.agent;
-  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
-  log.epsilon = a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+  log.epsilon = epsilon();
   log.mean_loss = loss_count_ ? loss_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
   log.mean_q = loss_count_ ? q_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
   loss_sum_ = q_sum_ = 0.0;
@@ -346,9 +348,7 @@ Progress Trainer::progress() const {
     sum += it->success, ++count;
   }
   p.recent_success = count ? static_cast<double>(sum) / count : 0.0;
-  const auto& a = config_.agent;
-  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
-  p.epsilon = a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+  p.epsilon = epsilon();
   p.loss = last_loss_;
   p.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
   p.best_eval_success = evals_.empty() ? -1.0 : 0.0;

@@ -69,6 +69,7 @@ class Trainer {
 
  private:
   struct EnvSlot;
+  double epsilon() const;  ///< the linear exploration schedule at the current step count
   void startEpisode(EnvSlot& slot);
   void stepSlots(std::size_t begin, std::size_t end, std::size_t stride);
   void finishEpisode(EnvSlot& slot);
