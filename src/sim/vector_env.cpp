@@ -1,6 +1,7 @@
 /// @file vector_env.cpp  Thread pool and batched stepping.
 #include "drqn/sim/vector_env.hpp"
 
+#include <atomic>
 #include <condition_variable>
 #include <cstring>
 #include <exception>
@@ -10,8 +11,8 @@
 
 namespace drqn::sim {
 
-/// Fixed pool: run(n, fn) calls fn(i) for i in [0, n), index i on worker i % threads (the
-/// caller is worker 0), and waits for all. Exceptions are rethrown in the caller (the first
+/// Fixed pool: run(n, fn) calls fn(i) for i in [0, n) on the workers (the caller is one),
+/// each taking the next index when it is free, and waits for all. Exceptions are rethrown in the caller (the first
 /// by index).
 class VectorEnv::Pool {
  public:
@@ -35,6 +36,7 @@ class VectorEnv::Pool {
       std::lock_guard<std::mutex> lock(mutex_);
       fn_ = &fn;
       n_ = n;
+      next_.store(0, std::memory_order_relaxed);
       pending_ = threads_ - 1;
       ++generation_;
     }
@@ -49,8 +51,8 @@ class VectorEnv::Pool {
   }
 
  private:
-  void work(int t) {
-    for (int i = t; i < n_; i += threads_) {
+  void work(int) {
+    for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < n_; i = next_.fetch_add(1, std::memory_order_relaxed)) {
       try {
         (*fn_)(i);
       } catch (...) {
@@ -84,6 +86,7 @@ class VectorEnv::Pool {
   bool stop_ = false;
   const std::function<void(int)>* fn_ = nullptr;
   int n_ = 0;
+  std::atomic<int> next_{0};
   std::vector<std::exception_ptr> errors_;
 };
 

@@ -56,12 +56,12 @@ void BM_RaycastFrameBullet(benchmark::State& state) {
 BENCHMARK(BM_RaycastFrameBullet)->Args({80, 60})->Args({640, 480})->Unit(benchmark::kMicrosecond);
 
 // Full environment steps with random actions and auto-reset, at the evaluation level;
-// N = 2 x threads environments in a VectorEnv. steps/s counts environment steps.
+// Args {threads, environments} of a VectorEnv. steps/s counts environment steps.
 void BM_EnvStep(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   VectorEnvConfig cfg;
   cfg.threads = threads;
-  cfg.num_envs = 2 * threads;
+  cfg.num_envs = static_cast<int>(state.range(1));
   cfg.env.scenario.level = RandomScenarioConfig{}.finalLevel();
   VectorEnv env(cfg);
   env.reset(1);
@@ -74,7 +74,8 @@ void BM_EnvStep(benchmark::State& state) {
   }
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(cfg.num_envs) * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_EnvStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// {threads, environments}: 8 environments as in data/configs/cpu.yaml.
+BENCHMARK(BM_EnvStep)->Args({1, 8})->Args({2, 8})->Args({2, 4})->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 // The stages of one step, for the record: sensing only (raycast + pipeline + costmap) is
 // most of it.
