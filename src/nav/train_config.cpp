@@ -59,6 +59,7 @@ void TrainConfig::validate() const {
   if (a.epsilon_decay_steps < 1) bad("agent.epsilon_decay_steps", "must be >= 1");
   if (!(a.grad_clip >= 0)) bad("agent.grad_clip", "must be >= 0");
   if (a.burn_in < 0) bad("agent.burn_in", "must be >= 0");
+  if (a.n_step < 1) bad("agent.n_step", "must be >= 1");
   const auto& t = train;
   if (t.total_env_steps < 1) bad("train.total_env_steps", "must be >= 1");
   if (t.num_envs < 1) bad("train.num_envs", "must be >= 1");
@@ -120,7 +121,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   const YAML::Node a = root["agent"];
   checkKeys(a, "agent", {"optimizer", "learning_rate", "gamma", "batch_size", "replay_capacity",
                          "target_period", "tau", "epsilon_start", "epsilon_end", "epsilon_decay_steps",
-                         "double_q", "loss", "huber_delta", "grad_clip", "stored_state", "burn_in"});
+                         "double_q", "loss", "huber_delta", "grad_clip", "stored_state", "burn_in", "n_step"});
   std::string optimizer = "adam", loss = "huber";
   read(a, "agent", "optimizer", optimizer);
   if (optimizer == "adam") {
@@ -152,6 +153,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(a, "agent", "grad_clip", c.agent.grad_clip);
   read(a, "agent", "stored_state", c.agent.stored_state);
   read(a, "agent", "burn_in", c.agent.burn_in);
+  read(a, "agent", "n_step", c.agent.n_step);
 
   const YAML::Node t = root["train"];
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
@@ -225,6 +227,7 @@ YAML::Node TrainConfig::toYaml() const {
   a["grad_clip"] = agent.grad_clip;
   a["stored_state"] = agent.stored_state;
   a["burn_in"] = agent.burn_in;
+  a["n_step"] = agent.n_step;
   root["agent"] = a;
   YAML::Node t;
   t["total_env_steps"] = train.total_env_steps;

@@ -12,6 +12,7 @@ void DqnConfig::validate() const {
   if (network.kind != NetworkKind::QNetwork) throw ConfigError("DqnConfig: network must be a Q-network");
   if (!(gamma >= 0 && gamma <= 1)) throw ConfigError("DqnConfig: gamma must be in [0, 1], got " + std::to_string(gamma));
   if (batch_size < 1) throw ConfigError("DqnConfig: batch_size must be >= 1");
+  if (n_step < 1) throw ConfigError("DqnConfig: n_step must be >= 1, got " + std::to_string(n_step));
   if (target_period < 1) throw ConfigError("DqnConfig: target_period must be >= 1");
   if (!(tau >= 0 && tau <= 1)) throw ConfigError("DqnConfig: tau must be in [0, 1]");
   if (!(epsilon_start >= 0 && epsilon_start <= 1 && epsilon_end >= 0 && epsilon_end <= 1))
@@ -83,34 +84,36 @@ void DqnAgent::observe(int action, float reward, bool terminal, const Frame& nex
 
 bool DqnAgent::canUpdate() const { return replay_.size() >= static_cast<std::size_t>(config_.batch_size); }
 
-void DqnAgent::fillWindows(Workspace<float>& ws, int shift, int first_step, int steps) {
+void DqnAgent::fillWindows(Workspace<float>& ws, bool next, int first_step, int steps) {
   const NetworkConfig& n = config_.network;
   const int B = static_cast<int>(batch_.size());
   const int total = n.historyFrames() + (config_.stored_state ? config_.burn_in : 0);
   ws.resizeInput(n.frames_per_step * n.map_height * n.map_width, n.state_dim, steps, B);
 #pragma omp parallel for num_threads(threads()) schedule(static) if (B >= 64)
   for (int b = 0; b < B; ++b) {
-    const std::uint64_t g = batch_[static_cast<std::size_t>(b)].index + static_cast<std::uint64_t>(shift);
+    const TransitionRef& t = batch_[static_cast<std::size_t>(b)];
+    const std::uint64_t g = t.index + (next ? static_cast<std::uint64_t>(t.steps) : 0);
     fillSample<float>(
         n, steps, B, b, [&](int j) { return replay_.map(replay_.windowFrame(g, total, first_step + j)); },
         [&](int j) { return replay_.state(replay_.windowFrame(g, total, first_step + j)); }, ws);
   }
 }
 
-void DqnAgent::burnIn(const Network<float>& net, int shift, Matrix<float>& h, Matrix<float>& c) {
+void DqnAgent::burnIn(const Network<float>& net, bool next, Matrix<float>& h, Matrix<float>& c) {
   const int B = static_cast<int>(batch_.size());
   const int H = config_.network.lstm_hidden;
   const int total = config_.network.historyFrames() + config_.burn_in;
   h.resize(H, B);
   c.resize(H, B);
   for (int b = 0; b < B; ++b) {
-    const std::uint64_t g = batch_[static_cast<std::size_t>(b)].index + static_cast<std::uint64_t>(shift);
+    const TransitionRef& t = batch_[static_cast<std::size_t>(b)];
+    const std::uint64_t g = t.index + (next ? static_cast<std::uint64_t>(t.steps) : 0);
     const std::uint64_t f0 = replay_.windowFrame(g, total, 0);
     h.col(b) = Eigen::Map<const Vector<float>>(replay_.storedH(f0), H);
     c.col(b) = Eigen::Map<const Vector<float>>(replay_.storedC(f0), H);
   }
   if (config_.burn_in > 0) {
-    fillWindows(ws_burn_, shift, 0, config_.burn_in);
+    fillWindows(ws_burn_, next, 0, config_.burn_in);
     net.forward(ws_burn_, B, &h, &c);
     net.finalState(ws_burn_, h, c);
   }
@@ -132,28 +135,28 @@ void DqnAgent::targets(const Matrix<float>& q_online_next, const Matrix<float>& 
         next = q_target_next.col(b).maxCoeff();
       }
     }
-    y(b) = static_cast<float>(t.reward + gamma * next);
+    y(b) = static_cast<float>(t.reward + std::pow(gamma, t.steps) * next);
   }
 }
 
 UpdateStats DqnAgent::update() {
   const int B = config_.batch_size, T = config_.network.unroll;
-  replay_.sample(static_cast<std::size_t>(B), batch_);
+  replay_.sample(static_cast<std::size_t>(B), batch_, config_.n_step, config_.gamma);
   const bool stored = config_.stored_state;
   const int first = stored ? config_.burn_in : 0;
 
   // online network on the windows ending at the sampled frames (with gradient)
-  if (stored) burnIn(online_, 0, h0_, c0_);
-  fillWindows(ws_cur_, 0, first, T);
+  if (stored) burnIn(online_, false, h0_, c0_);
+  fillWindows(ws_cur_, false, first, T);
   online_.forward(ws_cur_, B, stored ? &h0_ : nullptr, stored ? &c0_ : nullptr);
 
-  // online (argmax) and target (value) networks on the windows ending one frame later
-  fillWindows(ws_next_, 1, first, T);
+  // online (argmax) and target (value) networks on the windows ending at the bootstrap frames
+  fillWindows(ws_next_, true, first, T);
   if (stored) {
-    burnIn(target_, 1, h0t_, c0t_);
+    burnIn(target_, true, h0t_, c0t_);
     target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_, &h0t_, &c0t_);
     if (config_.double_q) {
-      burnIn(online_, 1, h0n_, c0n_);
+      burnIn(online_, true, h0n_, c0n_);
       online_.forward(ws_next_, B, &h0n_, &c0n_);
     }
   } else {

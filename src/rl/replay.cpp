@@ -82,7 +82,8 @@ bool SequenceReplay::valid(std::uint64_t g) const {
   return first >= oldest;
 }
 
-void SequenceReplay::sample(std::size_t batch, std::vector<TransitionRef>& out) {
+void SequenceReplay::sample(std::size_t batch, std::vector<TransitionRef>& out, int n_step, double gamma) {
+  if (n_step < 1) throw Error("SequenceReplay::sample: n_step must be >= 1, got " + std::to_string(n_step));
   out.clear();
   if (size_ < 2) throw Error("SequenceReplay::sample: the replay holds no transition");
   const std::uint64_t oldest = next_ - size_;
@@ -91,7 +92,18 @@ void SequenceReplay::sample(std::size_t batch, std::vector<TransitionRef>& out) 
     const std::uint64_t g = oldest + rng_.uniformInt(size_);
     if (valid(g)) {
       const std::size_t s = slot(g);
-      out.push_back({g, actions_[s], rewards_[s], (flags_[s] & 2) != 0});
+      TransitionRef t{g, actions_[s], rewards_[s], (flags_[s] & 2) != 0, 1};
+      double sum = rewards_[s], discount = 1.0;
+      // extend while the next transition of the same episode is recorded (frame g + k + 1 stored)
+      while (t.steps < n_step && !t.terminal && g + t.steps + 1 < next_ && (flags_[slot(g + t.steps)] & 1)) {
+        const std::size_t sk = slot(g + t.steps);
+        discount *= gamma;
+        sum += discount * rewards_[sk];
+        t.terminal = (flags_[sk] & 2) != 0;
+        ++t.steps;
+      }
+      t.reward = static_cast<float>(sum);
+      out.push_back(t);
       tries = 0;
     } else if (++tries > 100000) {
       throw Error("SequenceReplay::sample: no valid transition among " + std::to_string(size_) + " frames");

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 using namespace drqn::rl;
@@ -150,4 +152,42 @@ TEST(Replay, PaperCapacityMemory) {
   SequenceReplay r(c);
   // 3600 map bytes + 16 state + 4 action + 4 reward + 1 flags + 8 episode start per frame
   EXPECT_EQ(r.memoryBytes(), 200000u * (3600 + 16 + 4 + 4 + 1 + 8));
+}
+
+// n-step transitions against a hand-built table: a terminal episode, a timed-out one and a
+// running one; the return stops at the terminal step and at each episode's last frame.
+TEST(Replay, NStepReturnsStopAtEpisodeEnds) {
+  SequenceReplay r(config(1000, 5));
+  Maker m;
+  const int lengths[3] = {5, 4, 2};
+  const bool terminal_end[3] = {true, false, false};  // episode 2 is still running
+  std::vector<int> ep_of, step_of;
+  for (int e = 0; e < 3; ++e) {
+    r.beginEpisode(m.make(e, 0));
+    for (int t = 0; t < lengths[e]; ++t) {
+      ep_of.push_back(e);
+      step_of.push_back(t);
+      r.append(t, static_cast<float>(100 * e + t + 1), terminal_end[e] && t == lengths[e] - 1, m.make(e, t + 1));
+    }
+    ep_of.push_back(e);
+    step_of.push_back(lengths[e]);  // the episode's last frame
+  }
+  const double gamma = 0.5;
+  std::vector<TransitionRef> batch;
+  r.sample(3000, batch, 3, gamma);
+  std::set<std::uint64_t> seen;
+  for (const auto& t : batch) {
+    seen.insert(t.index);
+    const int e = ep_of[t.index], s = step_of[t.index];
+    const int steps = std::min(3, lengths[e] - s);
+    double sum = 0;
+    for (int k = 0; k < steps; ++k) sum += std::pow(gamma, k) * (100 * e + s + k + 1);
+    EXPECT_EQ(t.steps, steps) << "transition " << t.index;
+    EXPECT_FLOAT_EQ(t.reward, static_cast<float>(sum)) << "transition " << t.index;
+    EXPECT_EQ(t.terminal, terminal_end[e] && s + steps == lengths[e]) << "transition " << t.index;
+    EXPECT_EQ(r.map(t.index + static_cast<std::uint64_t>(t.steps))[0], e);  // bootstrap frame in the episode
+    EXPECT_EQ(t.action, s);
+  }
+  EXPECT_EQ(seen.size(), 5u + 4u + 2u);
+  EXPECT_THROW(r.sample(1, batch, 0, gamma), Error);
 }

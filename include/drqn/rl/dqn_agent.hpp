@@ -20,6 +20,9 @@ struct DqnConfig {
   NetworkConfig network = drqnConfig();
   OptimizerConfig optimizer;     ///< Adam, lr 1e-3
   double gamma = 0.97;
+  /// Steps of the bootstrapped return: y = Σ_{k<n} γ^k r_{t+k} + γ^n max Q(s_{t+n}); 1 is the
+  /// paper's one-step target.
+  int n_step = 1;
   int batch_size = 1024;
   std::size_t replay_capacity = 200000;
   int target_period = 500;       ///< updates between target copies (the authors' code), when tau == 0
@@ -98,8 +101,9 @@ class DqnAgent {
   void loadCheckpoint(const std::string& path);
 
  private:
-  void fillWindows(Workspace<float>& ws, int shift, int first_step, int steps);
-  void burnIn(const Network<float>& net, int shift, Matrix<float>& h, Matrix<float>& c);
+  /// next: windows ending at each sample's bootstrap frame (index + steps), else at index.
+  void fillWindows(Workspace<float>& ws, bool next, int first_step, int steps);
+  void burnIn(const Network<float>& net, bool next, Matrix<float>& h, Matrix<float>& c);
   DqnConfig config_;
   Network<float> online_, target_;
   Optimizer opt_;

@@ -22,12 +22,14 @@ struct ReplayConfig {
   std::uint64_t seed = 0;
 };
 
-/// A sampled transition: frame g (global index) → g + 1 with its action, reward and flag.
+/// A sampled transition: frame g (global index) → g + steps with the first action, the
+/// discounted sum of the `steps` rewards and the flag (steps = 1: the one-step transition).
 struct TransitionRef {
   std::uint64_t index = 0;
   int action = 0;
   float reward = 0;
   bool terminal = false;  ///< episode ended in a terminal state (no bootstrap); timeouts are not
+  int steps = 1;          ///< frames from g to the bootstrap frame (≤ n; fewer at an episode's end)
 };
 
 /// Ring buffer of frames. Each frame holds its map (uint8), state, the transition taken from it
@@ -61,7 +63,10 @@ class SequenceReplay {
 
   /// Draws `batch` valid transitions uniformly with replacement, with the replay's own seeded
   /// generator (deterministic per seed and call sequence). Throws Error when none is valid.
-  void sample(std::size_t batch, std::vector<TransitionRef>& out);
+  /// n_step > 1: each becomes the n-step transition g → g + n (rewards summed with
+  /// discount `gamma`), cut short at a terminal transition or at the last recorded frame of
+  /// its episode (a timeout's last frame, or the running episode's newest).
+  void sample(std::size_t batch, std::vector<TransitionRef>& out, int n_step = 1, double gamma = 1.0);
 
   /// Global index of frame j (0 = oldest) of the window of `frames` frames ending at frame g,
   /// clamped to g's episode start.
