@@ -45,6 +45,12 @@ CostmapConfig CostmapConfig::fromYaml(const YAML::Node& node) {
       c.floor_height_m = number(v, key);
     } else if (key == "max_height") {
       c.max_height_m = number(v, key);
+    } else if (key == "slice_2d") {
+      c.slice_2d = scalar<bool>(v, key, "a boolean");
+    } else if (key == "slice_min_height") {
+      c.slice_min_height_m = number(v, key);
+    } else if (key == "slice_max_height") {
+      c.slice_max_height_m = number(v, key);
     } else if (key == "robot_radius") {
       c.robot_radius_m = number(v, key);
     } else if (key == "memory_subdivision") {

@@ -270,7 +270,9 @@ struct LocalCostmap::Impl {
 
   void mark(const pointcloud::Cloud& cloud) {
     const float floor_h = static_cast<float>(cfg.floor_height_m);
-    const float max_h = static_cast<float>(cfg.max_height_m);
+    // Obstacle heights: [floor, max], or only the 2D slice.
+    const float low = cfg.slice_2d ? static_cast<float>(cfg.slice_min_height_m) : floor_h;
+    const float max_h = static_cast<float>(cfg.slice_2d ? cfg.slice_max_height_m : cfg.max_height_m);
     // Floor first, so that obstacles in the same column win.
     for (const auto& pt : cloud.points) {
       if (!std::isfinite(pt.x) || !std::isfinite(pt.y) || !(pt.z < floor_h)) continue;
@@ -280,7 +282,7 @@ struct LocalCostmap::Impl {
     }
     for (const auto& pt : cloud.points) {
       if (!std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z)) continue;
-      if (pt.z < floor_h || pt.z > max_h) continue;
+      if (pt.z < low || pt.z > max_h) continue;
       if (!insideWindow(pt.x, pt.y)) continue;
       const long k = memIndex(pt.x, pt.y);
       if (k < 0) continue;
@@ -353,6 +355,14 @@ void CostmapConfig::validate() const {
   if (!std::isfinite(floor_height_m)) fail("floor_height_m", floor_height_m, "must be finite");
   if (!std::isfinite(max_height_m) || max_height_m <= floor_height_m)
     fail("max_height_m", max_height_m, "must be finite and > floor_height_m");
+  if (slice_2d) {
+    if (!std::isfinite(slice_min_height_m) || slice_min_height_m < floor_height_m)
+      fail("slice_min_height_m", slice_min_height_m, "must be finite and >= floor_height_m");
+    if (!std::isfinite(slice_max_height_m) || slice_max_height_m <= slice_min_height_m ||
+        slice_max_height_m > max_height_m)
+      fail("slice_max_height_m", slice_max_height_m,
+           "must be finite, > slice_min_height_m and <= max_height_m");
+  }
   if (!std::isfinite(robot_radius_m) || robot_radius_m < 0 || robot_radius_m > 0.5 * size_m)
     fail("robot_radius_m", robot_radius_m, "must be in [0, size_m/2]");
   if (memory_subdivision < 1 || memory_subdivision > 8)

@@ -1,5 +1,5 @@
 drqn_test(test_costmap
-  SOURCES test_marking.cpp test_clearing.cpp test_rolling.cpp test_api.cpp test_golden.cpp
+  SOURCES test_marking.cpp test_clearing.cpp test_rolling.cpp test_api.cpp test_golden.cpp test_slice.cpp
   DEPS drqn::costmap yaml-cpp)
 if(TARGET drqn-costmap)
   # The golden-image and bad-input tests run the driver too.

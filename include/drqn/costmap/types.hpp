@@ -40,6 +40,13 @@ struct CostmapConfig {
   double resolution_m = 0.1;      ///< cell edge of the exported image, m (> 0)
   double floor_height_m = 0.05;   ///< points below this are floor (FREE at their column)
   double max_height_m = 1.35;     ///< points above this (robot height) are ignored
+  /// 2D-laser emulation (the "2D-input" comparison): when true, only points with z in
+  /// [slice_min_height_m, slice_max_height_m] mark OBSTACLE, a thin horizontal slice at the
+  /// camera's height (what a planar laser there would see). Floor points, the height cut and
+  /// raytrace clearing are unchanged. floor_height_m <= slice_min < slice_max <= max_height_m.
+  bool slice_2d = false;
+  double slice_min_height_m = 0.55;
+  double slice_max_height_m = 0.65;
   double robot_radius_m = 0.25;   ///< footprint: cells whose centre is within this radius
   /// The memory behind the image is a world-aligned grid of resolution_m/memory_subdivision
   /// (2 by default: 0.05 m); >= 2 guarantees that a rotated window never skips a memory cell.
@@ -55,8 +62,9 @@ struct CostmapConfig {
   int cells() const;
   /// Throws Error naming the first field out of its domain.
   void validate() const;
-  /// Reads keys size, resolution, floor_height, max_height, robot_radius, memory_subdivision,
-  /// raytrace_clearing, clearing_margin, decay, decay_time (metres, seconds); absent keys keep
+  /// Reads keys size, resolution, floor_height, max_height, slice_2d, slice_min_height,
+  /// slice_max_height, robot_radius, memory_subdivision, raytrace_clearing, clearing_margin,
+  /// decay, decay_time (metres, seconds); absent keys keep
   /// their defaults; an unknown key or a bad value throws Error naming it. Validates.
   static CostmapConfig fromYaml(const YAML::Node& node);
 };
