@@ -80,38 +80,99 @@ __attribute__((target("avx512f"))) inline float maxOf512(const float* w, std::si
   return _mm512_reduce_max_ps(m);
 }
 
-// Drops the (n - k) largest values one at a time (n - k is small: the caller's threshold keeps
-// a few more than k), then sums sqrt of the rest in double lanes.
+__attribute__((target("avx512f"))) inline std::size_t countAtMost512(const std::int32_t* w,
+                                                                     std::size_t blocks,
+                                                                     std::int32_t x) {
+  const __m512i vx = _mm512_set1_epi32(x);
+  std::size_t c = 0;
+  for (std::size_t b = 0; b < blocks; ++b)
+    c += static_cast<std::size_t>(__builtin_popcount(_mm512_cmple_epi32_mask(_mm512_load_si512(w + 16 * b), vx)));
+  return c;
+}
+
+// Sum of sqrt over the lanes of w where keep is set, in double.
+__attribute__((target("avx512f"))) inline __m512d addSqrt512(__m512d acc, __m512 x) {
+  acc = _mm512_add_pd(acc, _mm512_sqrt_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(x))));
+  return _mm512_add_pd(
+      acc, _mm512_sqrt_pd(_mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(x), 1)))));
+}
+
+// Few extra values (n - k <= 16, the caller's threshold keeps a few more than k): drop the
+// largest one at a time. Otherwise find the k-th smallest by a binary search on the bit
+// patterns (non-negative floats order as their bits). Then the sum of sqrt over the values
+// below it plus its ties, in double lanes.
 __attribute__((target("avx512f"))) double sumSqrtSmallest512(const float* v, std::size_t n,
                                                              std::size_t k, float* kth) {
-  if (n - k > 24 || n > 1024) return sumSqrtSmallestScalar(v, n, k, kth);
+  if (n > 1024) return sumSqrtSmallestScalar(v, n, k, kth);
   alignas(64) float w[1024 + 16];
   const std::size_t blocks = (n + 15) / 16;
   std::memcpy(w, v, n * sizeof(float));
-  for (std::size_t i = n; i < blocks * 16; ++i) w[i] = -1.0f;  // padding: never a maximum
-  for (std::size_t r = 0; r < n - k; ++r) {
-    const __m512 vm = _mm512_set1_ps(maxOf512(w, blocks));
-    for (std::size_t b = 0;; ++b) {
-      const __mmask16 hit = _mm512_cmp_ps_mask(_mm512_load_ps(w + 16 * b), vm, _CMP_EQ_OQ);
-      if (hit) {
-        w[16 * b + static_cast<std::size_t>(__builtin_ctz(hit))] = -1.0f;
-        break;
+  __m512d acc = _mm512_setzero_pd();
+  if (n - k <= 16) {
+    for (std::size_t i = n; i < blocks * 16; ++i) w[i] = -1.0f;  // padding: never a maximum
+    for (std::size_t r = 0; r < n - k; ++r) {
+      const __m512 vm = _mm512_set1_ps(maxOf512(w, blocks));
+      for (std::size_t b = 0;; ++b) {
+        const __mmask16 hit = _mm512_cmp_ps_mask(_mm512_load_ps(w + 16 * b), vm, _CMP_EQ_OQ);
+        if (hit) {
+          w[16 * b + static_cast<std::size_t>(__builtin_ctz(hit))] = -1.0f;
+          break;
+        }
       }
     }
+    *kth = maxOf512(w, blocks);
+    const __m512 zero = _mm512_setzero_ps();
+    for (std::size_t b = 0; b < blocks; ++b) acc = addSqrt512(acc, _mm512_max_ps(_mm512_load_ps(w + 16 * b), zero));
+    return _mm512_reduce_add_pd(acc);
   }
-  *kth = maxOf512(w, blocks);
-  __m512d acc = _mm512_setzero_pd();
-  const __m512 zero = _mm512_setzero_ps();
+  std::int32_t bits[1024 + 16];
+  std::memcpy(bits, w, n * sizeof(float));
+  for (std::size_t i = n; i < blocks * 16; ++i) bits[i] = 0x7f800000;  // +inf: above every value
+  std::int32_t lo = 0, hi = 0;  // smallest x with countAtMost(x) >= k lies in [lo, hi]
+  for (std::size_t i = 0; i < n; ++i) hi = std::max(hi, bits[i]);
+  while (lo < hi) {
+    const std::int32_t mid = lo + (hi - lo) / 2;
+    if (countAtMost512(bits, blocks, mid) >= k) hi = mid; else lo = mid + 1;
+  }
+  float x;
+  std::memcpy(&x, &lo, sizeof x);
+  *kth = x;
+  const __m512i vx = _mm512_set1_epi32(lo);
+  std::size_t below = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
-    const __m512 x = _mm512_max_ps(_mm512_load_ps(w + 16 * b), zero);  // removed -> sqrt(0)
-    acc = _mm512_add_pd(acc, _mm512_sqrt_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(x))));
-    acc = _mm512_add_pd(
-        acc, _mm512_sqrt_pd(_mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(x), 1)))));
+    const __m512i wi = _mm512_loadu_si512(bits + 16 * b);
+    const __mmask16 lt = _mm512_cmplt_epi32_mask(wi, vx);
+    below += static_cast<std::size_t>(__builtin_popcount(lt));
+    acc = addSqrt512(acc, _mm512_maskz_mov_ps(lt, _mm512_castsi512_ps(wi)));  // others -> sqrt(0)
   }
-  return _mm512_reduce_add_pd(acc);
+  return _mm512_reduce_add_pd(acc) + static_cast<double>(k - below) * std::sqrt(static_cast<double>(x));
 }
 
-const bool kAvx512 = __builtin_cpu_supports("avx512f");
+std::size_t countAtMostManyScalar(const float* d2, std::size_t m, const float* t, std::size_t* counts) {
+  for (int j = 0; j < 8; ++j) counts[j] = 0;
+  for (std::size_t i = 0; i < m; ++i)
+    for (int j = 0; j < 8; ++j) counts[j] += d2[i] <= t[j];
+  return m;
+}
+
+__attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std::size_t m,
+                                                           const float* t, std::size_t* counts) {
+  __m512 vt[8];
+  for (int j = 0; j < 8; ++j) vt[j] = _mm512_set1_ps(t[j]), counts[j] = 0;
+  std::size_t i = 0;
+  for (; i + 16 <= m; i += 16) {
+    const __m512 v = _mm512_loadu_ps(d2 + i);
+    for (int j = 0; j < 8; ++j)
+      counts[j] += static_cast<std::size_t>(__builtin_popcount(_mm512_cmp_ps_mask(v, vt[j], _CMP_LE_OQ)));
+  }
+  if (i < m) {
+    std::size_t tail[8];
+    countAtMostManyScalar(d2 + i, m - i, t, tail);
+    for (int j = 0; j < 8; ++j) counts[j] += tail[j];
+  }
+}
+
+bool kAvx512 = __builtin_cpu_supports("avx512f");
 
 }  // namespace
 
@@ -128,10 +189,20 @@ std::size_t keepBelow(const float* d2, std::size_t m, float t, float* out) {
   return kAvx512 ? keepBelow512(d2, m, t, out) : keepBelowScalar(d2, m, t, out);
 }
 
+void countAtMostMany(const float* d2, std::size_t m, const float* t, std::size_t* counts) {
+  if (kAvx512) {
+    countAtMostMany512(d2, m, t, counts);
+  } else {
+    countAtMostManyScalar(d2, m, t, counts);
+  }
+}
+
 double sumSqrtSmallest(const float* v, std::size_t n, std::size_t k, float* kth) {
   return kAvx512 ? sumSqrtSmallest512(v, n, k, kth) : sumSqrtSmallestScalar(v, n, k, kth);
 }
 
 bool usingAvx512() { return kAvx512; }
+
+void setVectorKernels(bool enabled) { kAvx512 = enabled && __builtin_cpu_supports("avx512f"); }
 
 }  // namespace drqn::pointcloud::detail

@@ -15,11 +15,18 @@ void squaredDistances(const float* cx, const float* cy, const float* cz, std::si
 /// Copies the values of d2[0, m) that are <= t to out (in order); returns how many.
 std::size_t keepBelow(const float* d2, std::size_t m, float t, float* out);
 
+/// counts[j] = number of values of d2[0, m) that are <= t[j], for the 8 thresholds t[0..7].
+void countAtMostMany(const float* d2, std::size_t m, const float* t, std::size_t* counts);
+
 /// Sum of sqrt(v) over the k smallest of v[0, n) (k <= n; ties at the k-th value counted k
 /// times in all), in double; `kth` receives the k-th smallest value.
 double sumSqrtSmallest(const float* v, std::size_t n, std::size_t k, float* kth);
 
 /// True when the AVX-512 variants are in use on this CPU.
 bool usingAvx512();
+
+/// Tests: false selects the scalar kernels, true the AVX-512 ones where the CPU has them.
+/// Not thread-safe; call it before any filtering.
+void setVectorKernels(bool enabled);
 
 }  // namespace drqn::pointcloud::detail

@@ -84,26 +84,29 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
   w.d2.resize(m);
   w.small.resize(m + 16);
   detail::squaredDistances(w.cx.data(), w.cy.data(), w.cz.data(), m, px, py, pz, w.d2.data());
-  // A squared-distance threshold keeping k + 1 to k + 7 candidates, from the last query's.
-  // On surfaces the count grows about linearly with it: secant steps converge in one or two.
-  float t = w.guess > 0.f ? w.guess : cell_ * cell_;
-  std::size_t kept = 0;
-  float best_t = std::numeric_limits<float>::infinity();
-  std::size_t best_kept = std::numeric_limits<std::size_t>::max();
-  for (int attempt = 0; attempt < 6; ++attempt) {
+  // A squared-distance threshold keeping at least k + 1 candidates and few more: the
+  // candidates within 1.8x the last query's k-th distance (neighbouring queries have similar
+  // radii; grown when too few), then the smallest step of a ladder below that which still
+  // keeps enough, counted in one pass over them and compacted in place.
+  static constexpr float kLadder[8] = {0.85f, 0.92f, 1.0f, 1.06f, 1.13f, 1.25f, 1.45f, 1.8f};
+  const float base = w.guess > 0.f ? w.guess : cell_ * cell_;
+  float t = base * kLadder[7];
+  std::size_t kept = detail::keepBelow(w.d2.data(), m, t, w.small.data());
+  while (kept < want && kept < m) {
+    const float grow = kept == 0 ? 4.0f : static_cast<float>(want + 4) / static_cast<float>(kept);
+    t *= std::min(4.0f, std::max(1.3f, grow));
     kept = detail::keepBelow(w.d2.data(), m, t, w.small.data());
-    if (kept >= want && kept < best_kept) best_kept = kept, best_t = t;
-    if (kept >= want && kept <= want + 6) break;
-    const float step = static_cast<float>(want + 3) / static_cast<float>(std::max<std::size_t>(kept, 1));
-    t *= std::min(2.0f, std::max(0.5f, step));
   }
-  if (kept < want || kept > want + 6) {
-    if (best_kept <= m) {
-      kept = detail::keepBelow(w.d2.data(), m, best_t, w.small.data());
-    } else {
-      std::copy(w.d2.begin(), w.d2.end(), w.small.begin());
-      kept = m;
-    }
+  if (kept > want + 16) {
+    float ladder[8];
+    const float scale = t / kLadder[7];
+    for (int j = 0; j < 7; ++j) ladder[j] = scale * kLadder[j];
+    ladder[7] = t;
+    std::size_t counts[8];
+    detail::countAtMostMany(w.small.data(), kept, ladder, counts);
+    int j = 0;
+    while (counts[j] < want) ++j;  // counts[7] == kept >= want
+    if (j < 7) kept = detail::keepBelow(w.small.data(), kept, ladder[j], w.small.data());
   }
   float kth = 0.f;
   const double sum = detail::sumSqrtSmallest(w.small.data(), kept, want, &kth);

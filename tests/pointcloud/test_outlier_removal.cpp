@@ -1,6 +1,9 @@
 #include "fixtures.hpp"
 
+#include "../../src/pointcloud/knn_kernels.hpp"
+
 #include <algorithm>
+#include <random>
 
 namespace drqn::pointcloud::test {
 namespace {
@@ -47,6 +50,61 @@ TEST(StatisticalOutlierRemoval, KeepsExactlyWhatPclKeeps) {
       expectSameCloud(a, b_finite, 0.f);
     }
   }
+}
+
+// The scalar kernels (CPUs without AVX-512) keep the same points too.
+TEST(StatisticalOutlierRemoval, ScalarKernelsKeepWhatPclKeeps) {
+  detail::setVectorKernels(false);
+  ASSERT_FALSE(detail::usingAvx512());
+  StatisticalOutlierRemoval ours(50, 1.0);
+  VoxelGrid voxel(0.05f);
+  for (const auto& [name, raw] : equalityClouds()) {
+    SCOPED_TRACE(name);
+    Cloud cloud, a, b, b_finite;
+    voxel.filter(raw, cloud);
+    ours.filter(cloud, a);
+    reference::statisticalOutlierRemoval(cloud, 50, 1.0, b);
+    heightCut(b, std::numeric_limits<float>::max(), b_finite);
+    expectSameCloud(a, b_finite, 0.f);
+  }
+  detail::setVectorKernels(true);
+}
+
+// Each kernel, vector and scalar, against a sort: random sizes, ties, zeros.
+TEST(StatisticalOutlierRemoval, KernelsMatchBruteForce) {
+  std::mt19937 gen(7);
+  for (bool vector : {true, false}) {
+    detail::setVectorKernels(vector);
+    SCOPED_TRACE(vector ? "vector kernels" : "scalar kernels");
+    for (int trial = 0; trial < 400; ++trial) {
+      const std::size_t n = 1 + gen() % 700;
+      std::vector<float> v(n);
+      for (float& x : v) x = (gen() % 4 == 0) ? static_cast<float>(gen() % 5) * 0.25f : std::ldexp(static_cast<float>(gen() % 100000), -17);
+      const std::size_t k = 1 + gen() % n;
+      std::vector<float> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      float kth = -1.f;
+      const double sum = detail::sumSqrtSmallest(v.data(), n, k, &kth);
+      double expect = 0;
+      for (std::size_t i = 0; i < k; ++i) expect += std::sqrt(static_cast<double>(sorted[i]));
+      ASSERT_EQ(kth, sorted[k - 1]) << "n " << n << " k " << k;
+      ASSERT_NEAR(sum, expect, 1e-12 * std::max(1.0, expect)) << "n " << n << " k " << k;
+      const float t = sorted[gen() % n];
+      std::vector<float> out(n + 16);
+      const std::size_t kept = detail::keepBelow(v.data(), n, t, out.data());
+      std::vector<float> want;
+      for (float x : v) if (x <= t) want.push_back(x);
+      ASSERT_EQ(kept, want.size());
+      ASSERT_TRUE(std::equal(want.begin(), want.end(), out.begin()));
+      float ladder[8];
+      std::size_t counts[8];
+      for (int j = 0; j < 8; ++j) ladder[j] = sorted[gen() % n];
+      detail::countAtMostMany(v.data(), n, ladder, counts);
+      for (int j = 0; j < 8; ++j)
+        ASSERT_EQ(counts[j], static_cast<std::size_t>(std::upper_bound(sorted.begin(), sorted.end(), ladder[j]) - sorted.begin()));
+    }
+  }
+  detail::setVectorKernels(true);
 }
 
 TEST(StatisticalOutlierRemoval, OtherParametersMatchPcl) {
