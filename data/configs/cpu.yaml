@@ -4,7 +4,8 @@
 #   batch 64 instead of 1024 (many small updates learn more per wall-second), learning rate
 #   5e-4 (smaller batches, noisier gradients), 3-step returns, rewards scaled by 0.01 for the
 #   Huber loss (the paper's ±500 terms would sit deep in its linear part), target copy every
-#   250 updates, ε decayed over 200k steps, a wall-time budget.
+#   250 updates, ε decayed over 60k steps (the curriculum judges exploring episodes), a
+#   wall-time budget.
 seed: 0
 network: drqn
 architecture:
@@ -20,7 +21,7 @@ agent:
   target_period: 250
   epsilon_start: 1.0
   epsilon_end: 0.1
-  epsilon_decay_steps: 200000
+  epsilon_decay_steps: 60000
   double_q: true
   loss: huber
   huber_delta: 1.0
@@ -37,7 +38,7 @@ train:
   eval_seed: 1000000
   checkpoint_every: 50000
   reward_scale: 0.01
-  max_wall_s: 6000
+  max_wall_s: 5400
 curriculum:
   enabled: true
   start_level: 0
