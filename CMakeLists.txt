@@ -19,6 +19,8 @@ option(DRQN_BUILD_TOOLS "Build the command-line drivers" ON)
 option(DRQN_NATIVE "Compile the Eigen-only rl module for the host CPU (-march=native)" ON)
 option(DRQN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRQN_WERROR "Treat warnings as errors" OFF)
+set(DRQN_ROS AUTO CACHE STRING "Build the ROS 1 node (ros/): AUTO when roscpp is found, ON (required), OFF")
+set_property(CACHE DRQN_ROS PROPERTY STRINGS AUTO ON OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -56,6 +58,16 @@ foreach(module IN LISTS DRQN_ENABLE_MODULES)
   endif()
 endforeach()
 
+# drqn::drqn: the whole library in one name (every module built), for find_package(drqn) users.
+add_library(drqn INTERFACE)
+add_library(drqn::drqn ALIAS drqn)
+foreach(module IN LISTS DRQN_MODULES)
+  if(TARGET drqn_${module})
+    target_link_libraries(drqn INTERFACE drqn_${module})
+  endif()
+endforeach()
+install(TARGETS drqn EXPORT drqnTargets)
+
 if(DRQN_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
@@ -70,6 +82,14 @@ endif()
 if(DRQN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
+endif()
+
+# The ROS 1 node drqn_ros_node and its tests (label ros), when roscpp and the messages are found.
+if(NOT DRQN_ROS MATCHES "^(AUTO|ON|OFF)$")
+  message(FATAL_ERROR "DRQN_ROS must be AUTO, ON or OFF, got '${DRQN_ROS}'")
+endif()
+if(NOT DRQN_ROS STREQUAL "OFF")
+  add_subdirectory(ros)
 endif()
 
 # ---- install and package export ---------------------------------------------------------------

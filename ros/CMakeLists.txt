@@ -1,0 +1,49 @@
+# drqn_ros_node: the ROS 1 (Noetic) node around drqn::Navigator, and its tests.
+# Built when roscpp and the message packages are found by pkg-config (Debian 12 packages them:
+# libroscpp-dev, libsensor-msgs-dev, libgeometry-msgs-dev, libnav-msgs-dev). DRQN_ROS=ON makes
+# a missing piece a configure error, AUTO skips the node with a message, OFF never looks.
+pkg_check_modules(DRQN_ROS_PKGS QUIET IMPORTED_TARGET
+                  roscpp std_msgs sensor_msgs geometry_msgs nav_msgs)
+set(drqn_ros_missing "")
+if(NOT DRQN_ROS_PKGS_FOUND)
+  list(APPEND drqn_ros_missing "pkg-config modules roscpp std_msgs sensor_msgs geometry_msgs nav_msgs (Debian: libroscpp-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev)")
+endif()
+if(NOT TARGET drqn_nav)
+  list(APPEND drqn_ros_missing "the nav module (DRQN_ENABLE_MODULES=${DRQN_ENABLE_MODULES})")
+endif()
+if(drqn_ros_missing)
+  list(JOIN drqn_ros_missing "; " drqn_ros_missing_text)
+  if(DRQN_ROS STREQUAL "ON")
+    message(FATAL_ERROR "DRQN_ROS=ON but the ROS node cannot be built, missing: ${drqn_ros_missing_text}")
+  endif()
+  message(STATUS "drqn_ros_node: not built (missing: ${drqn_ros_missing_text}); DRQN_ROS=ON makes this an error")
+  return()
+endif()
+message(STATUS "drqn_ros_node: building against roscpp ${DRQN_ROS_PKGS_roscpp_VERSION}")
+
+# The node's package layout, the one roslaunch resolves (catkin's): <prefix>/share/drqn_ros/
+# holds package.xml and launch/, <prefix>/lib/drqn_ros/ the executable, and a .catkin marker at
+# <prefix> lets catkin_find search <prefix>/lib. In the build tree the prefix is build/ros/devel
+# (with share/drqn linked to data/ for the launch file's default model and config).
+set(DRQN_ROS_DEVEL ${CMAKE_CURRENT_BINARY_DIR}/devel)
+file(MAKE_DIRECTORY ${DRQN_ROS_DEVEL}/share/drqn_ros ${DRQN_ROS_DEVEL}/share/drqn)
+file(TOUCH ${DRQN_ROS_DEVEL}/.catkin)
+configure_file(package.xml ${DRQN_ROS_DEVEL}/share/drqn_ros/package.xml COPYONLY)
+set(DRQN_ROS_LAUNCH_FILES launch/drqn_navigator.launch)
+foreach(f IN LISTS DRQN_ROS_LAUNCH_FILES)
+  configure_file(${f} ${DRQN_ROS_DEVEL}/share/drqn_ros/${f} COPYONLY)
+endforeach()
+foreach(dir configs models)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/${dir} ${DRQN_ROS_DEVEL}/share/drqn/${dir} SYMBOLIC)
+endforeach()
+
+# Conversions between ROS messages and the project's types (no roscore needed).
+add_library(drqn_ros_conversions STATIC src/conversions.cpp)
+target_include_directories(drqn_ros_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(drqn_ros_conversions PUBLIC drqn::nav PkgConfig::DRQN_ROS_PKGS)
+drqn_warnings(drqn_ros_conversions)
+drqn_sanitize(drqn_ros_conversions)
+
+if(DRQN_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
