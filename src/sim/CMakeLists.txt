@@ -4,7 +4,7 @@ set(DRQN_SIM_SOURCES
   camera.cpp io_detail.cpp robot.cpp render.cpp scenario.cpp scenario_yaml.cpp types.cpp world.cpp)
 set(DRQN_SIM_DEPS drqn::pointcloud PkgConfig::BULLET yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 if(TARGET drqn_costmap)
-  list(APPEND DRQN_SIM_SOURCES env.cpp vector_env.cpp)
+  list(APPEND DRQN_SIM_SOURCES env.cpp perception.cpp vector_env.cpp)
   list(APPEND DRQN_SIM_DEPS drqn::costmap)
 endif()
 drqn_module(sim SOURCES ${DRQN_SIM_SOURCES} PUBLIC_DEPS ${DRQN_SIM_DEPS})

@@ -132,8 +132,7 @@ EnvConfig EnvConfig::fromYaml(const YAML::Node& n, const std::string& base_dir) 
 Env::Env(const EnvConfig& config)
     : config_((config.validate(), config)),
       camera_(config.camera, config.noise),
-      pipeline_(config.pipeline),
-      costmap_(std::make_unique<costmap::LocalCostmap>(config.costmap)) {}
+      perception_(config.camera, config.pipeline, config.costmap, config.frame_stack) {}
 
 Env::~Env() = default;
 Env::Env(Env&&) noexcept = default;
@@ -152,7 +151,7 @@ const World& Env::world() const {
   if (!world_) throw Error("env: reset() was never called");
   return *world_;
 }
-const costmap::LocalCostmap& Env::costmap() const { return *costmap_; }
+const costmap::LocalCostmap& Env::costmap() const { return perception_.costmap(); }
 
 Observation Env::reset(std::uint64_t seed) {
   if (config_.scenario.fixed) return reset(*config_.scenario.fixed, seed);
@@ -171,9 +170,7 @@ Observation Env::reset(const Scenario& scenario, std::uint64_t seed) {
   world_->setTime(0.0);
   prev_goal_distance_ = std::hypot(scenario.goal_x_m - pose_.x_m, scenario.goal_y_m - pose_.y_m);
   prev_clearance_ = world_->clearance(pose_, config_.robot.body);
-  costmap_->reset();
-  frames_.assign(static_cast<std::size_t>(config_.frame_stack), {});
-  frame_head_ = -1;
+  perception_.reset();
   done_ = false;
   sense();
   return observation();
@@ -183,36 +180,12 @@ void Env::sense() {
   camera_.render(*world_, pose_, noise_rng_, depth_m_);
   RaycastCamera::toMillimetres(depth_m_, depth_mm_);
   pointcloud::depthToCloud(depth_mm_, config_.camera, cloud_cam_);
-  pointcloud::transformCloud(cloud_cam_, config_.camera.mount.cameraToRobot(), cloud_robot_);
-  pipeline_.run(cloud_robot_, filtered_);
-  costmap_->update(filtered_, costmap::Pose2D{pose_.x_m, pose_.y_m, pose_.yaw_rad}, config_.camera, time_s_);
-  const std::size_t n = static_cast<std::size_t>(costmap_->rows()) * static_cast<std::size_t>(costmap_->cols());
-  const std::uint8_t* img = costmap_->data();
-  if (frame_head_ < 0) {
-    for (auto& f : frames_) f.assign(img, img + n);  // reset padding: the first frame repeated
-    frame_head_ = 0;
-  } else {
-    frame_head_ = (frame_head_ + 1) % config_.frame_stack;
-    frames_[static_cast<std::size_t>(frame_head_)].assign(img, img + n);
-  }
+  perception_.update(cloud_cam_, pose_, time_s_);
 }
 
 Observation Env::observation() const {
-  Observation obs;
-  if (frames_.empty() || frame_head_ < 0) return obs;
-  const std::size_t n = frames_[0].size();
-  obs.maps.resize(n * frames_.size());
-  const int k = config_.frame_stack;
-  for (int i = 0; i < k; ++i) {
-    const auto& f = frames_[static_cast<std::size_t>((frame_head_ + 1 + i) % k)];  // oldest first
-    std::memcpy(obs.maps.data() + static_cast<std::size_t>(i) * n, f.data(), n);
-  }
-  const double dx = scenario_->goal_x_m - pose_.x_m, dy = scenario_->goal_y_m - pose_.y_m;
-  const double c = std::cos(pose_.yaw_rad), s = std::sin(pose_.yaw_rad);
-  const double gx = c * dx + s * dy, gy = -s * dx + c * dy;
-  obs.state = {static_cast<float>(std::hypot(dx, dy)), static_cast<float>(std::atan2(gy, gx)),
-               static_cast<float>(velocity_.v_mps), static_cast<float>(velocity_.w_radps)};
-  return obs;
+  if (!scenario_ || !perception_.hasFrames()) return {};
+  return perception_.observation(pose_, scenario_->goal_x_m, scenario_->goal_y_m, velocity_);
 }
 
 StepResult Env::step(int action) {

@@ -85,6 +85,61 @@ struct Observation {
   std::array<float, 4> state{};
 };
 
+/// The state part of an observation: [goal distance, goal bearing in the robot frame, v, ω]
+/// for a robot at `pose` with a goal at (goal_x_m, goal_y_m) and velocity `velocity`.
+std::array<float, 4> observationState(const Pose2D& pose, double goal_x_m, double goal_y_m,
+                                      const Velocity& velocity);
+
+/// Wall time of the stages of Perception::update, milliseconds.
+struct PerceptionTiming {
+  double filter_ms = 0.0;   ///< camera -> robot frame and the filter pipeline
+  double costmap_ms = 0.0;  ///< costmap update and the history push
+};
+
+/// The sensing chain of one robot, shared by Env (a simulated camera) and drqn::Navigator (a
+/// real one): a cloud in the camera's optical frame -> robot frame (the camera mount) -> the
+/// filter pipeline -> the rolling costmap at the odometry pose -> the last frame_stack costmap
+/// images; and the observation built from them. Not thread-safe; movable.
+class Perception {
+ public:
+  /// Throws (pointcloud or costmap Error) for an invalid camera, pipeline or costmap, Error
+  /// for frame_stack < 1.
+  Perception(const pointcloud::DepthCamera& camera, const pointcloud::PipelineConfig& pipeline,
+             const costmap::CostmapConfig& costmap, int frame_stack);
+
+  /// Forgets the costmap memory and the image history.
+  void reset();
+  /// Forgets the image history only: the next update() fills every slot with its image.
+  void restartHistory();
+  /// One reading: `cloud_camera` in the optical frame (NaN points allowed, empty valid), taken
+  /// at odometry pose `pose` and time `stamp_s` (non-decreasing). Throws costmap::Error, with
+  /// the costmap and history unchanged, on a non-finite pose or stamp or a decreasing stamp.
+  void update(const pointcloud::Cloud& cloud_camera, const Pose2D& pose, double stamp_s);
+  /// True once update() has run since construction, reset() or restartHistory().
+  bool hasFrames() const { return frame_head_ >= 0; }
+  /// The history (oldest first, missing older frames repeat the first one) and the state of
+  /// observationState(); maps are empty before the first update().
+  Observation observation(const Pose2D& pose, double goal_x_m, double goal_y_m,
+                          const Velocity& velocity) const;
+
+  const pointcloud::DepthCamera& camera() const { return camera_; }
+  int frameStack() const { return static_cast<int>(frames_.size()); }
+  const costmap::LocalCostmap& costmap() const { return costmap_; }
+  /// The last reading in the robot frame (organized like the input) and after the filters.
+  const pointcloud::Cloud& robotCloud() const { return cloud_robot_; }
+  const pointcloud::Cloud& filteredCloud() const { return filtered_; }
+  const PerceptionTiming& lastTiming() const { return timing_; }
+
+ private:
+  pointcloud::DepthCamera camera_;
+  pointcloud::Pipeline pipeline_;
+  costmap::LocalCostmap costmap_;
+  std::vector<std::vector<std::uint8_t>> frames_;  // ring of the last frame_stack images
+  int frame_head_ = -1;
+  pointcloud::Cloud cloud_robot_, filtered_;
+  PerceptionTiming timing_;
+};
+
 /// The reward terms of one step, separately.
 struct RewardTerms {
   double goal = 0.0;
@@ -150,9 +205,11 @@ class Env {
   double time() const { return time_s_; }
   /// The costmap after the last sensing.
   const costmap::LocalCostmap& costmap() const;
-  /// Last depth image (metres, 0 = invalid), last filtered cloud (robot frame).
+  /// Last depth image (metres, 0 = invalid), its cloud in the camera's optical frame
+  /// (organized, NaN = invalid pixel), last filtered cloud (robot frame).
   const std::vector<float>& lastDepth() const { return depth_m_; }
-  const pointcloud::Cloud& lastFilteredCloud() const { return filtered_; }
+  const pointcloud::Cloud& lastCameraCloud() const { return cloud_cam_; }
+  const pointcloud::Cloud& lastFilteredCloud() const { return perception_.filteredCloud(); }
   /// The observation of the current state (the one last returned).
   Observation observation() const;
 
@@ -163,10 +220,7 @@ class Env {
   std::optional<Scenario> scenario_;
   std::unique_ptr<World> world_;
   RaycastCamera camera_;
-  pointcloud::Pipeline pipeline_;
-  std::unique_ptr<costmap::LocalCostmap> costmap_;
-  std::vector<std::vector<std::uint8_t>> frames_;  // ring of the last frame_stack images
-  int frame_head_ = 0;
+  Perception perception_;
   Rng noise_rng_;
   Pose2D pose_;
   Velocity velocity_;
@@ -177,7 +231,7 @@ class Env {
   bool done_ = true;
   std::vector<float> depth_m_;
   std::vector<std::uint16_t> depth_mm_;
-  pointcloud::Cloud cloud_cam_, cloud_robot_, filtered_;
+  pointcloud::Cloud cloud_cam_;
 };
 
 }  // namespace drqn::sim

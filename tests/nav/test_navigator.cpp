@@ -1,0 +1,143 @@
+// drqn::Navigator against the closed-loop environment: the same clouds, poses and goal give the
+// same costmaps and the same actions.
+#include "drqn/nav/navigator.hpp"
+
+#include "drqn/nav/policy.hpp"
+#include "drqn/rl/serialize.hpp"
+#include "drqn/sim/env.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <vector>
+
+namespace drqn {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kShippedModel = std::string(DRQN_SOURCE_DIR) + "/data/models/drqn.bin";
+
+// A small randomly initialised network (no training needed: the test is about equality).
+std::string tinyModel(const std::string& name, rl::NetworkConfig cfg, std::uint64_t seed) {
+  cfg.convs = {{8, 8, 4}, {16, 4, 2}, {16, 3, 1}};
+  if (cfg.lstm_hidden > 0) cfg.lstm_hidden = 32;
+  cfg.fc = {32};
+  const fs::path path = fs::temp_directory_path() / ("drqn_test_navigator_" + name + ".bin");
+  rl::saveModel(rl::Network<float>(cfg, seed), path.string());
+  return path.string();
+}
+
+sim::EnvConfig randomFamily(int level) {
+  sim::EnvConfig env;
+  env.scenario.family = sim::Family::Random;
+  env.scenario.level = level;
+  return env;
+}
+
+struct Episode {
+  std::vector<int> actions;
+  bool success = false, collision = false;
+};
+
+// The environment driven by nav::ModelPolicy: the reference.
+Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps) {
+  sim::Env env(cfg);
+  nav::ModelPolicy policy = nav::ModelPolicy::load(model);
+  policy.reset();
+  sim::Observation obs = env.reset(seed);
+  Episode e;
+  for (int k = 0; k < max_steps; ++k) {
+    const int a = policy.act(obs);
+    e.actions.push_back(a);
+    const sim::StepResult r = env.step(a);
+    obs = r.observation;
+    if (r.terminated || r.truncated) {
+      e.success = r.info.success;
+      e.collision = r.info.collision;
+      break;
+    }
+  }
+  return e;
+}
+
+Odometry odometryOf(const sim::Env& env) {
+  const sim::Pose2D p = env.pose();
+  const sim::Velocity v = env.velocity();
+  return {p.x_m, p.y_m, p.yaw_rad, v.v_mps, v.w_radps, env.time()};
+}
+
+// The environment driven by the Navigator fed with the environment's camera clouds and poses.
+// Checks the costmap image against the environment's at every step.
+Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
+                         NavStatus* last_status = nullptr) {
+  sim::Env env(cfg);
+  Navigator nav(model, NavigatorConfig::fromEnv(cfg));
+  env.reset(seed);
+  const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
+  Episode e;
+  for (int k = 0; k <= max_steps; ++k) {
+    const NavResult r = nav.update(env.lastCameraCloud(), odometryOf(env), goal, env.time());
+    if (last_status) *last_status = r.diag.status;
+    const cv::Mat expected = env.costmap().image();
+    EXPECT_EQ(r.diag.costmap.size(), expected.size());
+    EXPECT_EQ(cv::countNonZero(r.diag.costmap != expected), 0) << "costmap differs at step " << k;
+    if (r.diag.status != NavStatus::Ok || env.episodeOver() || k == max_steps) break;
+    EXPECT_EQ(r.diag.q_values.size(), 28u);
+    EXPECT_EQ(sim::actionVelocity(r.diag.action).v_mps, r.command.v);
+    EXPECT_EQ(sim::actionVelocity(r.diag.action).w_radps, r.command.omega);
+    e.actions.push_back(r.diag.action);
+    const sim::StepResult s = env.step(r.diag.action);
+    e.success = s.info.success;
+    e.collision = s.info.collision;
+  }
+  return e;
+}
+
+TEST(Navigator, SameActionsAsTheEnvironmentWithATinyDrqn) {
+  const std::string model = tinyModel("drqn", rl::drqnConfig(), 11);
+  const sim::EnvConfig cfg = randomFamily(2);
+  for (std::uint64_t seed : {3u, 4u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Episode ref = closedLoop(cfg, model, seed, 60);
+    const Episode got = throughNavigator(cfg, model, seed, 60);
+    ASSERT_GT(ref.actions.size(), 5u);
+    EXPECT_EQ(got.actions, ref.actions);
+    EXPECT_EQ(got.success, ref.success);
+    EXPECT_EQ(got.collision, ref.collision);
+  }
+}
+
+TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {
+  const std::string model = tinyModel("dqn3", rl::dqnConfig(3), 12);
+  const sim::EnvConfig cfg = randomFamily(1);
+  const Episode ref = closedLoop(cfg, model, 5, 40);
+  const Episode got = throughNavigator(cfg, model, 5, 40);
+  ASSERT_GT(ref.actions.size(), 5u);
+  EXPECT_EQ(got.actions, ref.actions);
+}
+
+// The shipped model on the evaluation level: the first seed on which the environment reaches
+// the goal, then the Navigator on the same seed. (Searched, so that a retrained model still
+// finds one.)
+TEST(Navigator, ShippedModelReachesTheGoalLikeTheEnvironment) {
+  ASSERT_TRUE(fs::exists(kShippedModel)) << kShippedModel;
+  sim::EnvConfig cfg = randomFamily(0);
+  cfg.scenario.level = cfg.scenario.random.finalLevel();
+  std::uint64_t seed = 0;
+  Episode ref;
+  for (; seed < 30; ++seed) {
+    ref = closedLoop(cfg, kShippedModel, seed, cfg.max_steps);
+    if (ref.success) break;
+  }
+  ASSERT_TRUE(ref.success) << "no success in 30 seeds";
+  NavStatus last = NavStatus::Ok;
+  const Episode got = throughNavigator(cfg, kShippedModel, seed, cfg.max_steps, &last);
+  EXPECT_EQ(got.actions, ref.actions) << "seed " << seed;
+  EXPECT_TRUE(got.success);
+  // The update at the final pose: the Navigator itself says the goal is reached.
+  EXPECT_EQ(last, NavStatus::GoalReached);
+}
+
+}  // namespace
+}  // namespace drqn
