@@ -2,4 +2,4 @@ drqn_test(test_nav SOURCES test_evaluate.cpp DEPS drqn::nav)
 # Training runs of seconds to a minute: outside the sanitizer job's unit label.
 drqn_test(test_nav_train SOURCES test_trainer.cpp DEPS drqn::nav LABELS slow)
 # drqn::Navigator: equality with the closed-loop environment, bad and real-world input.
-drqn_test(test_navigator SOURCES test_navigator.cpp DEPS drqn::nav)
+drqn_test(test_navigator SOURCES test_navigator.cpp test_navigator_input.cpp DEPS drqn::nav)
