@@ -24,7 +24,7 @@ message(STATUS "drqn_ros_node: building against roscpp ${DRQN_ROS_PKGS_roscpp_VE
 # The node's package layout, the one roslaunch resolves (catkin's): <prefix>/share/drqn_ros/
 # holds package.xml and launch/, <prefix>/lib/drqn_ros/ the executable, and a .catkin marker at
 # <prefix> lets catkin_find search <prefix>/lib. In the build tree the prefix is build/ros/devel
-# (with share/drqn linked to data/ for the launch file's default model and config).
+# (with share/drqn/models linked to data/models for the launch file's default model).
 set(DRQN_ROS_DEVEL ${CMAKE_CURRENT_BINARY_DIR}/devel)
 file(MAKE_DIRECTORY ${DRQN_ROS_DEVEL}/share/drqn_ros ${DRQN_ROS_DEVEL}/share/drqn)
 file(TOUCH ${DRQN_ROS_DEVEL}/.catkin)
@@ -33,16 +33,28 @@ set(DRQN_ROS_LAUNCH_FILES launch/drqn_navigator.launch)
 foreach(f IN LISTS DRQN_ROS_LAUNCH_FILES)
   configure_file(${f} ${DRQN_ROS_DEVEL}/share/drqn_ros/${f} COPYONLY)
 endforeach()
-foreach(dir configs models)
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/${dir} ${DRQN_ROS_DEVEL}/share/drqn/${dir} SYMBOLIC)
-endforeach()
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/models ${DRQN_ROS_DEVEL}/share/drqn/models SYMBOLIC)
 
-# Conversions between ROS messages and the project's types (no roscore needed).
-add_library(drqn_ros_conversions STATIC src/conversions.cpp)
+# Conversions between ROS messages and the project's types, and the node's pairing and pacing
+# logic (no roscore needed: unit-tested on their own).
+add_library(drqn_ros_conversions STATIC src/conversions.cpp src/sync.cpp)
 target_include_directories(drqn_ros_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(drqn_ros_conversions PUBLIC drqn::nav PkgConfig::DRQN_ROS_PKGS)
 drqn_warnings(drqn_ros_conversions)
 drqn_sanitize(drqn_ros_conversions)
+
+# The node. Baseline flags like every target that includes PCL headers.
+add_executable(drqn_ros_node src/drqn_ros_node.cpp)
+target_link_libraries(drqn_ros_node PRIVATE drqn_ros_conversions)
+set_target_properties(drqn_ros_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DRQN_ROS_DEVEL}/lib/drqn_ros)
+drqn_warnings(drqn_ros_node)
+drqn_sanitize(drqn_ros_node)
+
+# Installed in the same layout under the prefix (ros/README.md: how roslaunch finds it there).
+install(TARGETS drqn_ros_node RUNTIME DESTINATION lib/drqn_ros)
+install(FILES package.xml DESTINATION share/drqn_ros)
+install(DIRECTORY launch DESTINATION share/drqn_ros)
+install(FILES ${DRQN_ROS_DEVEL}/.catkin DESTINATION .)
 
 if(DRQN_BUILD_TESTS)
   add_subdirectory(test)

@@ -1,12 +1,12 @@
 <?xml version="1.0"?>
 <!-- drqn_ros_node: the DRQN Navigator on a depth camera's PointCloud2, odometry and a goal.
      roslaunch drqn_ros drqn_navigator.launch [model:=FILE.bin] [config:=FILE.yaml] [cloud_topic:=...]
-     The defaults are the shipped model and configuration (share/drqn/ beside share/drqn_ros/). -->
+     The default model is the shipped one (share/drqn/models/ beside share/drqn_ros/). -->
 <launch>
   <arg name="model" default="$(find drqn_ros)/../drqn/models/drqn.bin"
        doc="trained model file (docs/model-format.md)"/>
-  <arg name="config" default="$(find drqn_ros)/../drqn/configs/navigator.yaml"
-       doc="Navigator YAML: camera intrinsics and mount, robot radius, costmap, timeouts"/>
+  <arg name="config" default=""
+       doc="Navigator YAML (camera intrinsics and mount, robot, filters, costmap, limits); empty: the defaults, a Kinect v1 at 640x480, 0.60 m up, pitched down 15 degrees"/>
   <arg name="cloud_topic" default="camera/depth/points"
        doc="sensor_msgs/PointCloud2 in the camera's optical frame"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry"/>
