@@ -6,24 +6,38 @@
 //            [--pose x,y,yaw_deg] [--config ENV.yaml] [--frame robot|camera] [--color]
 //   drqn-sim scenario (...same source...) --out FILE.yaml
 //   drqn-sim rollout  (...same source...) --actions 27,27,3,... --out DIR [--frames]
+//   drqn-sim record   (...same source...) --out DIR (--model FILE | --greedy | --actions LIST)
+//            [--format pcd|png] [--max-steps N]
 //
 // depth: 16-bit PNG, millimetres, 0 = invalid. cloud: binary PCD (robot frame by default).
 // costmap: the 60x60 uint8 network input after one reading at the pose (--color: a rendering
 // for people). topview: the scenario with the camera frustum at the pose. rollout: DIR/steps.csv
 // (one line per step: pose, velocity, reward terms, flags), DIR/topview.png (trajectory),
 // DIR/final.png (top view beside the last costmap), with --frames DIR/frame_NNN.png per step.
+// record: one episode driven by a policy as a recording that drqn-run replays through
+// drqn::Navigator (docs/deployment.md): DIR/recording.yaml (goal, period, outcome),
+// DIR/navigator.yaml (the Navigator configuration that sees what the environment sees),
+// DIR/scenario.yaml, DIR/frames/NNNNNN.pcd (camera-frame clouds) or .png (16-bit depth, mm),
+// DIR/poses.csv (stamp, odometry pose and velocity of every frame), DIR/actions.csv (the
+// policy's action at every frame but the last). DIR appears only when complete.
 // Outputs appear only when complete.
 #include "drqn/costmap.hpp"
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/sim.hpp"
+#ifdef DRQN_SIM_WITH_NAV
+#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/policy.hpp"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -82,31 +96,173 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// The shortest decimal text that reads back as exactly v.
+std::string exact(double v) {
+  char buf[64];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::trunc);
+  f << text;
+  f.flush();
+  if (!f) throw Error(path + ": write failed");
+}
+
+std::vector<int> parseActions(const std::string& text) {
+  std::vector<int> actions;
+  for (double a : numbers(text, "--actions")) {
+    if (a != std::floor(a) || a < 0 || a > 27) throw Error("--actions: " + fmt("%g", a) + " is not an action in [0, 27]");
+    actions.push_back(static_cast<int>(a));
+  }
+  return actions;
+}
+
+#ifdef DRQN_SIM_WITH_NAV
+// Writes the recording into `tmp` (see record()); returns a one-line summary.
+std::string recordInto(const EnvConfig& cfg, const Scenario& scenario, std::uint64_t seed,
+                       const std::filesystem::path& tmp,
+                       drqn::nav::Policy& policy, const std::string& policy_text, const std::string& format,
+                       int max_steps) {
+  Env env(cfg);
+  policy.reset();
+  Observation obs = env.reset(scenario, seed);
+  std::ostringstream poses, actions;
+  poses << "frame,stamp_s,file,odom_stamp_s,x_m,y_m,yaw_rad,v_mps,w_radps\n";
+  actions << "frame,stamp_s,action,v_mps,w_radps\n";
+  std::vector<std::uint16_t> mm;
+  std::string outcome = "max_steps";
+  int frame = 0;
+  for (;; ++frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/%06d.%s", frame, format.c_str());
+    if (format == "pcd") {
+      drqn::pointcloud::savePcd((tmp / name).string(), env.lastCameraCloud(), true);
+    } else {
+      RaycastCamera::toMillimetres(env.lastDepth(), mm);
+      writeDepthPng((tmp / name).string(), mm, cfg.camera.width, cfg.camera.height);
+    }
+    const Pose2D p = env.pose();
+    const Velocity v = env.velocity();
+    const std::string t = exact(env.time());
+    poses << frame << "," << t << "," << name << "," << t << "," << exact(p.x_m) << "," << exact(p.y_m)
+          << "," << exact(p.yaw_rad) << "," << exact(v.v_mps) << "," << exact(v.w_radps) << "\n";
+    if (env.episodeOver()) break;
+    if (frame >= max_steps) break;
+    const int a = policy.act(obs);
+    const Velocity av = actionVelocity(a);
+    actions << frame << "," << t << "," << a << "," << fmt("%g", av.v_mps) << "," << fmt("%g", av.w_radps) << "\n";
+    const StepResult r = env.step(a);
+    obs = r.observation;
+    if (r.terminated || r.truncated) outcome = r.info.collision ? "collision" : r.info.success ? "success" : "timeout";
+  }
+  writeText((tmp / "poses.csv").string(), poses.str());
+  writeText((tmp / "actions.csv").string(), actions.str());
+  writeText((tmp / "navigator.yaml").string(),
+            "# drqn::NavigatorConfig that sees what the recording environment saw\n" +
+                drqn::NavigatorConfig::fromEnv(cfg).toYaml());
+  saveScenario((tmp / "scenario.yaml").string(), scenario);
+  std::ostringstream meta;
+  meta << "# drqn recording (docs/deployment.md)\n"
+       << "format: 1\n"
+       << "frames: " << format << "\n"
+       << "goal: {x: " << exact(scenario.goal_x_m) << ", y: " << exact(scenario.goal_y_m) << "}\n"
+       << "period: " << exact(cfg.robot.period_s) << "\n"
+       << "frame_count: " << frame + 1 << "\n"
+       << "steps: " << env.steps() << "\n"
+       << "outcome: " << outcome << "\n"
+       << "policy: \"" << policy_text << "\"\n"
+       << "scenario: scenario.yaml\n"
+       << "navigator: navigator.yaml\n"
+       << "noise_seed: " << seed << "\n";
+  writeText((tmp / "recording.yaml").string(), meta.str());
+  return std::to_string(frame + 1) + " frames, " + std::to_string(env.steps()) + " steps, " + outcome;
+}
+
+// drqn-sim record: one episode as a folder that drqn-run replays (see the file comment).
+void record(const EnvConfig& cfg, const Scenario& scenario, std::uint64_t seed, const std::string& out,
+            const std::string& model, bool greedy, const std::string& actions_text, const std::string& format,
+            int max_steps) {
+  namespace fs = std::filesystem;
+  std::unique_ptr<drqn::nav::Policy> policy;
+  std::string policy_text;
+  if (!model.empty()) {
+    auto m = std::make_unique<drqn::nav::ModelPolicy>(drqn::nav::ModelPolicy::load(model));
+    m->checkCompatible(cfg);
+    policy = std::move(m);
+    policy_text = "model " + model;
+  } else if (greedy) {
+    policy = std::make_unique<drqn::nav::GreedyGoalPolicy>();
+    policy_text = "greedy";
+  } else if (!actions_text.empty()) {
+    policy = std::make_unique<drqn::nav::ScriptedPolicy>(parseActions(actions_text));
+    policy_text = "actions " + actions_text;
+  } else {
+    throw Error("record: give the policy: --model FILE, --greedy or --actions LIST");
+  }
+  if (fs::exists(out)) throw Error(out + ": exists; record writes a new folder");
+  const fs::path tmp = fs::path(out).string() + ".partial";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "frames");
+  std::string summary;
+  try {
+    summary = recordInto(cfg, scenario, seed, tmp, *policy, policy_text, format, max_steps);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, out);
+  std::printf("%s: %s\n", out.c_str(), summary.c_str());
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"drqn-sim: raycast Kinect, costmaps, top views and rollouts of drqn scenarios"};
   app.require_subcommand(1);
   Source src;
-  std::string out, config_file, pose_text, frame = "robot", actions_text;
-  bool no_noise = false, color = false, frames = false;
+  std::string out, config_file, pose_text, frame = "robot", actions_text, model_file, format = "pcd";
+  bool no_noise = false, color = false, frames = false, greedy = false;
+  int max_steps = 200;
   unsigned long long seed = 0;
   std::vector<CLI::App*> subs;
-  for (const char* name : {"depth", "cloud", "costmap", "topview", "scenario", "rollout"}) {
-    CLI::App* s = app.add_subcommand(name, std::string(name) == "rollout" ? "scripted rollout: CSV log and pictures"
-                                           : std::string(name) == "scenario" ? "write the scenario as YAML"
-                                                                             : std::string("write the ") + name + " at the start pose");
+#ifdef DRQN_SIM_WITH_NAV
+  const std::vector<std::string> commands = {"depth", "cloud", "costmap", "topview", "scenario", "rollout", "record"};
+#else
+  const std::vector<std::string> commands = {"depth", "cloud", "costmap", "topview", "scenario", "rollout"};
+#endif
+  for (const std::string& name : commands) {
+    CLI::App* s = app.add_subcommand(name, name == "rollout" ? "scripted rollout: CSV log and pictures"
+                                           : name == "record" ? "one episode of a policy as a recording for drqn-run"
+                                           : name == "scenario" ? "write the scenario as YAML"
+                                                                : std::string("write the ") + name + " at the start pose");
     addSource(s, src);
-    s->add_option("--out", out, std::string(name) == "rollout" ? "output directory" : "output file")->required();
+    s->add_option("--out", out, name == "rollout" || name == "record" ? "output directory" : "output file")->required();
     s->add_flag("--no-noise", no_noise, "exact depth (noise model off)");
     s->add_option("--seed", seed, "sensor noise seed (default 0)");
     s->add_option("--config", config_file, "environment configuration YAML (camera, noise, costmap, reward, ...)");
     s->add_option("--pose", pose_text, "robot pose x,y,yaw_deg instead of the scenario's start");
-    if (std::string(name) == "cloud") s->add_option("--frame", frame, "robot or camera")->check(CLI::IsMember({"robot", "camera"}));
-    if (std::string(name) == "costmap") s->add_flag("--color", color, "a colour rendering for people instead of the raw image");
-    if (std::string(name) == "rollout") {
+    if (name == "cloud") s->add_option("--frame", frame, "robot or camera")->check(CLI::IsMember({"robot", "camera"}));
+    if (name == "costmap") s->add_flag("--color", color, "a colour rendering for people instead of the raw image");
+    if (name == "rollout") {
       s->add_option("--actions", actions_text, "comma-separated action indices in [0, 27]")->required();
       s->add_flag("--frames", frames, "also write DIR/frame_NNN.png for every step");
+    }
+    if (name == "record") {
+      auto* m = s->add_option("--model", model_file, "the policy: a trained model file (docs/model-format.md)");
+      auto* g = s->add_flag("--greedy", greedy, "the policy: straight to the goal, blind to obstacles");
+      auto* a = s->add_option("--actions", actions_text, "the policy: comma-separated actions, the last one repeated");
+      m->excludes(g)->excludes(a);
+      g->excludes(a);
+      s->add_option("--format", format, "frames as camera-frame clouds (pcd) or 16-bit depth images (png)")
+          ->check(CLI::IsMember({"pcd", "png"}));
+      s->add_option("--max-steps", max_steps, "steps at most (default 200, the episode limit)")->check(CLI::PositiveNumber);
     }
     subs.push_back(s);
   }
@@ -169,12 +325,12 @@ int main(int argc, char** argv) {
       } else {
         drqn::costmap::writePng(out, env.costmap().image());
       }
+#ifdef DRQN_SIM_WITH_NAV
+    } else if (cmd == "record") {
+      record(cfg, scenario, seed, out, model_file, greedy, actions_text, format, max_steps);
+#endif
     } else if (cmd == "rollout") {
-      std::vector<int> actions;
-      for (double a : numbers(actions_text, "--actions")) {
-        if (a != std::floor(a) || a < 0 || a > 27) throw Error("--actions: " + fmt("%g", a) + " is not an action in [0, 27]");
-        actions.push_back(static_cast<int>(a));
-      }
+      const std::vector<int> actions = parseActions(actions_text);
       std::filesystem::create_directories(out);
       Env env(cfg);
       env.reset(scenario, seed);

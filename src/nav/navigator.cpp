@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -27,9 +28,13 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// The shortest decimal text that reads back as exactly v.
 std::string num(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 std::string num6(double v) {
@@ -76,17 +81,21 @@ int readInt(const YAML::Node& node, const std::string& field) {
   return static_cast<int>(v);
 }
 
-// Degrees that CameraMount::fromYaml turns back into exactly `rad` when such a value exists.
+// Degrees that CameraMount::fromYaml turns back into exactly `rad` when such a value exists
+// (of those, the one with the shortest text).
 double degreesFor(double rad) {
   const double d0 = rad / kDegToRad;
+  double best = d0;
+  std::size_t best_len = 100;
   double up = d0, down = d0;
   for (int i = 0; i < 8; ++i) {
-    if (up * kDegToRad == rad) return up;
-    if (down * kDegToRad == rad) return down;
+    for (double d : {up, down}) {
+      if (d * kDegToRad == rad && num(d).size() < best_len) best = d, best_len = num(d).size();
+    }
     up = std::nextafter(up, std::numeric_limits<double>::infinity());
     down = std::nextafter(down, -std::numeric_limits<double>::infinity());
   }
-  return d0;
+  return best;
 }
 
 void positive(double v, const std::string& field) {
@@ -422,6 +431,8 @@ Navigator::Navigator(Navigator&&) noexcept = default;
 Navigator& Navigator::operator=(Navigator&&) noexcept = default;
 
 const NavigatorConfig& Navigator::config() const { return impl_->cfg; }
+const costmap::LocalCostmap& Navigator::costmap() const { return impl_->perception.costmap(); }
+const pcl::PointCloud<pcl::PointXYZ>& Navigator::filteredCloud() const { return impl_->perception.filteredCloud(); }
 
 std::string Navigator::modelDescription() const { return impl_->policy.qPolicy().network().config().toText(); }
 

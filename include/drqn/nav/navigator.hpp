@@ -27,6 +27,9 @@ namespace drqn {
 namespace sim {
 struct EnvConfig;
 }
+namespace costmap {
+class LocalCostmap;
+}
 
 /// Thrown by the Navigator's constructor and the configuration readers: a bad YAML key or
 /// value (named, with its line), a model file that cannot be read or does not fit the
@@ -193,6 +196,11 @@ class Navigator {
   /// time and pose references.
   void reset();
   const NavigatorConfig& config() const;
+  /// The rolling costmap after the last accepted frame (for renderings, e.g.
+  /// costmap::renderColor); valid until the next non-const call.
+  const costmap::LocalCostmap& costmap() const;
+  /// The last accepted frame after the filter pipeline, robot frame (x forward, y left, z up).
+  const pcl::PointCloud<pcl::PointXYZ>& filteredCloud() const;
   /// The model's architecture (`key=value` lines of docs/model-format.md).
   std::string modelDescription() const;
 
