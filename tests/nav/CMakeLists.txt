@@ -3,3 +3,5 @@ drqn_test(test_nav SOURCES test_evaluate.cpp DEPS drqn::nav)
 drqn_test(test_nav_train SOURCES test_trainer.cpp DEPS drqn::nav LABELS slow)
 # drqn::Navigator: equality with the closed-loop environment, bad and real-world input.
 drqn_test(test_navigator SOURCES test_navigator.cpp test_navigator_input.cpp DEPS drqn::nav)
+# Bounded fuzzing (a few seconds each, fixed seeds) of the recording's CSV readers and of PCD frames.
+drqn_test(test_recording_fuzz SOURCES test_recording_fuzz.cpp DEPS drqn::nav)
