@@ -46,7 +46,11 @@ drqn_sanitize(drqn_ros_conversions)
 # The node. Baseline flags like every target that includes PCL headers.
 add_executable(drqn_ros_node src/drqn_ros_node.cpp)
 target_link_libraries(drqn_ros_node PRIVATE drqn_ros_conversions)
-set_target_properties(drqn_ros_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DRQN_ROS_DEVEL}/lib/drqn_ros)
+# Installed in <prefix>/lib/drqn_ros/: finds the shared drqn_rl in <prefix>/<libdir> wherever the
+# prefix is (roslaunch starts it with no LD_LIBRARY_PATH of ours).
+set_target_properties(drqn_ros_node PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${DRQN_ROS_DEVEL}/lib/drqn_ros
+  INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
 drqn_warnings(drqn_ros_node)
 drqn_sanitize(drqn_ros_node)
 

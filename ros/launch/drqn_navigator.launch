@@ -27,7 +27,7 @@
     <param name="odom_topic" value="$(arg odom_topic)"/>
     <param name="goal_topic" value="$(arg goal_topic)"/>
     <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
-    <param name="update_period" value="$(arg update_period)"/>
-    <param name="odom_wait" value="$(arg odom_wait)"/>
+    <param name="update_period" type="double" value="$(arg update_period)"/>
+    <param name="odom_wait" type="double" value="$(arg odom_wait)"/>
   </node>
 </launch>
