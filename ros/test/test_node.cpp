@@ -25,6 +25,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -361,6 +362,7 @@ class NodeTest : public ::testing::Test {
     EXPECT_EQ(tw.linear.y, 0.0);
     EXPECT_EQ(tw.angular.x, 0.0);
     EXPECT_EQ(firstWord(status), toString(ref.diag.status)) << status;
+    if (!field(status, "ms_total").empty()) node_ms_.push_back(std::stod(field(status, "ms_total")));
     EXPECT_EQ(field(status, "action"), std::to_string(ref.diag.action)) << status;
     EXPECT_EQ(field(status, "points_in"), std::to_string(ref.diag.points_in)) << status;
     EXPECT_EQ(field(status, "points_kept"), std::to_string(ref.diag.points_kept)) << status;
@@ -402,6 +404,7 @@ class NodeTest : public ::testing::Test {
   std::deque<std::string> statuses_;
   std::deque<nav_msgs::OccupancyGrid> grids_;
   std::deque<sensor_msgs::Image> images_;
+  std::vector<double> node_ms_;  ///< ms_total of the node's updates
 };
 
 // Closed loop through ROS: the environment moves by the action of the reference Navigator,
@@ -436,8 +439,12 @@ TEST_F(NodeTest, TwistEqualsTheNavigatorsCommandOnAnEpisodeToTheGoal) {
   ASSERT_EQ(twists_.size(), got.actions.size() + 1);
   EXPECT_EQ(twists_.back().linear.x, 0.0);
   EXPECT_EQ(twists_.back().angular.z, 0.0);
-  std::printf("seed %llu: %zu updates through the node to the goal\n",
-              static_cast<unsigned long long>(seed), twists_.size());
+  std::vector<double> ms = node_ms_;
+  ASSERT_EQ(ms.size(), twists_.size()) << "a status line without ms_total";
+  std::sort(ms.begin(), ms.end());
+  std::printf("seed %llu: %zu updates through the node to the goal; Navigator update in the node "
+              "%.2f ms median, %.2f ms max\n",
+              static_cast<unsigned long long>(seed), twists_.size(), ms[ms.size() / 2], ms.back());
 }
 
 // A cloud 1 s after the last odometry (stale_odometry is 0.5 s): after ~odom_wait the node
