@@ -59,12 +59,32 @@ int freePort() {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   addr.sin_port = 0;
   if (s < 0 || bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    if (s >= 0) close(s);
     throw std::runtime_error("cannot bind a socket on 127.0.0.1");
   }
   socklen_t len = sizeof addr;
   getsockname(s, reinterpret_cast<sockaddr*>(&addr), &len);
   close(s);
   return ntohs(addr.sin_port);
+}
+
+/// True once something accepts TCP connections on 127.0.0.1:port while `owner` runs; false
+/// if `owner` exits first or `timeout_s` passes.
+bool waitForListener(int port, Child& owner, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (!owner.running()) return false;
+    const int s = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    const bool ok = s >= 0 && connect(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    if (s >= 0) close(s);
+    if (ok) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
 }
 
 /// Spins the test's callbacks until `done` holds or `timeout_s` passes (wall time).
@@ -160,9 +180,6 @@ class RosEnvironment : public ::testing::Environment {
     ASSERT_NE(dir, nullptr) << "mkdtemp failed";
     tmp_ = dir;
     token_ = "pid" + std::to_string(getpid());
-    port_ = freePort();
-    const std::string uri = "http://127.0.0.1:" + std::to_string(port_);
-    setenv("ROS_MASTER_URI", uri.c_str(), 1);
     setenv("ROS_IP", "127.0.0.1", 1);
     unsetenv("ROS_HOSTNAME");
     setenv("ROS_HOME", (tmp_ / "ros_home").c_str(), 1);
@@ -178,7 +195,21 @@ class RosEnvironment : public ::testing::Environment {
     fs::create_directories(tmp_ / "ros_home");
     fs::create_directories(tmp_ / "log");
 
-    roscore_.start({DRQN_ROSCORE_EXE, "-p", std::to_string(port_)}, (tmp_ / "roscore.log").string());
+    // A free port can be taken again before roscore binds it: then roscore exits, and the next
+    // attempt takes another port. ros::init reads ROS_MASTER_URI once, so this comes first.
+    std::string uri;
+    bool listening = false;
+    for (int attempt = 0; attempt < 3 && !listening; ++attempt) {
+      roscore_.stop(SIGINT, 10.0);
+      port_ = freePort();
+      uri = "http://127.0.0.1:" + std::to_string(port_);
+      setenv("ROS_MASTER_URI", uri.c_str(), 1);
+      roscore_.start({DRQN_ROSCORE_EXE, "-p", std::to_string(port_)},
+                     (tmp_ / ("roscore" + std::to_string(attempt) + ".log")).string());
+      listening = waitForListener(port_, roscore_, kStartTimeout);
+    }
+    ASSERT_TRUE(listening) << "roscore did not come up on a free port in 3 attempts; last log:\n"
+                           << roscore_.log();
     int argc = 1;
     char name[] = "drqn_ros_node_test";
     char* argv[] = {name, nullptr};
@@ -187,6 +218,14 @@ class RosEnvironment : public ::testing::Environment {
     const bool up = spinUntil([] { return ros::master::check(); }, kStartTimeout);
     ASSERT_TRUE(up) << "no ROS master at " << uri << " after " << kStartTimeout << " s; roscore log:\n"
                     << roscore_.log();
+    // The master on that port must be the one this process started.
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ros::this_node::getName();
+    ASSERT_TRUE(ros::master::execute("getPid", args, result, payload, true)) << "getPid failed";
+    const pid_t master_pid = static_cast<int>(payload);
+    const std::vector<pid_t> ours = processesWithEnv(kTokenName, token_);
+    ASSERT_NE(std::find(ours.begin(), ours.end(), master_pid), ours.end())
+        << "the master at " << uri << " (pid " << master_pid << ") was not started by this test";
     nh_ = std::make_unique<ros::NodeHandle>();
   }
 
