@@ -189,23 +189,24 @@ class NavigatorNode {
     odom_frame_ = msg->header.frame_id;
     base_frame_ = msg->child_frame_id.empty() ? params_.base_frame : msg->child_frame_id;
     odometry_.push(o);
-    if (pending_ && o.stamp >= pending_->header.stamp.toSec()) process();
+    if (pending_ && o.stamp >= pending_stamp_.toSec()) process();
   }
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
     if (!goal_) {
-      status("waiting_for_goal", "");
+      const ros::WallTime now = ros::WallTime::now();
+      if (last_waiting_status_.isZero() || (now - last_waiting_status_).toSec() >= 1.0) {
+        status("waiting_for_goal", "");
+        last_waiting_status_ = now;
+      }
       return;
     }
     const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
     if (!gate_.accept(stamp.toSec())) return;
-    if (pending_) {
-      ROS_WARN_STREAM_THROTTLE(1.0, "drqn_ros_node: cloud at " << pending_->header.stamp
-                               << " dropped: no odometry at or after it within ~odom_wait");
-      wait_timer_.stop();
-    }
-    pending_ = *msg;
-    pending_->header.stamp = stamp;
+    // A cloud still waiting for its odometry goes now, with the odometry there is.
+    if (pending_) process();
+    pending_ = msg;
+    pending_stamp_ = stamp;
     if (!odometry_.empty() && odometry_.newestStamp() >= stamp.toSec()) {
       process();
     } else if (params_.odom_wait <= 0.0) {
@@ -222,9 +223,9 @@ class NavigatorNode {
 
   void process() {
     wait_timer_.stop();
-    const sensor_msgs::PointCloud2 msg = std::move(*pending_);
+    const sensor_msgs::PointCloud2ConstPtr msg = std::move(pending_);
     pending_.reset();
-    const ros::Time stamp = msg.header.stamp;
+    const ros::Time stamp = pending_stamp_;
     if (odometry_.empty()) {
       ROS_WARN_STREAM_THROTTLE(1.0, "drqn_ros_node: no odometry on " << odom_sub_.getTopic() << ": stop");
       publishStop(stamp, "no_odometry", "");
@@ -238,7 +239,7 @@ class NavigatorNode {
       return;
     }
     try {
-      cloudFromMsg(msg, cloud_);
+      cloudFromMsg(*msg, cloud_);
     } catch (const ConversionError& e) {
       ROS_ERROR_STREAM_THROTTLE(1.0, "drqn_ros_node: cloud rejected: " << e.what());
       publishStop(stamp, "bad_cloud", "message=" + quoted(e.what()));
@@ -312,7 +313,9 @@ class NavigatorNode {
   std::string goal_frame_;
   std::string odom_frame_;
   std::string base_frame_ = "base_link";
-  std::optional<sensor_msgs::PointCloud2> pending_;
+  sensor_msgs::PointCloud2ConstPtr pending_;  ///< a cloud waiting for its odometry
+  ros::Time pending_stamp_;                   ///< its stamp (the receipt time for a zero stamp)
+  ros::WallTime last_waiting_status_;
   std::optional<double> last_stamp_;
   pcl::PointCloud<pcl::PointXYZ> cloud_;
   ros::Publisher cmd_pub_, grid_pub_, image_pub_, status_pub_;

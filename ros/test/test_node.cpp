@@ -380,17 +380,26 @@ class NodeTest : public ::testing::Test {
     return got;
   }
 
-  /// Sends frameOf(env, cloud_delay_s) (without its odometry when `send_odometry` is false).
+  /// Sends frameOf(env, cloud_delay_s) (without its odometry when `send_odometry` is false;
+  /// the odometry `odometry_after_s` after the cloud when that is >= 0).
   /// Returns the reference's result for the messages as the node decodes them, and checks the
   /// node's Twist, status, grid and image against it.
   NavResult playStep(const sim::Env& env, const Goal& goal, double cloud_delay_s = 0.0,
-                     bool send_odometry = true) {
+                     bool send_odometry = true, double odometry_after_s = -1.0) {
     const Frame f = frameOf(env, cloud_delay_s);
     if (send_odometry) last_odom_ = f.odom;
     const double stamp = f.stamp;
     const std::size_t before = twists_.size();
-    if (send_odometry) odom_pub_.publish(f.odom_msg);
-    cloud_pub_.publish(f.cloud_msg);
+    if (odometry_after_s >= 0.0) {
+      // The cloud first: the node must hold it until its odometry comes.
+      cloud_pub_.publish(f.cloud_msg);
+      spinUntil([] { return false; }, odometry_after_s);
+      EXPECT_EQ(twists_.size(), before) << "the node did not wait for the cloud's odometry";
+      odom_pub_.publish(f.odom_msg);
+    } else {
+      if (send_odometry) odom_pub_.publish(f.odom_msg);
+      cloud_pub_.publish(f.cloud_msg);
+    }
     const NavResult ref = ref_->update(f.cloud, last_odom_, goal, stamp);
 
     const std::string status = awaitUpdate(stamp, before);
@@ -504,6 +513,22 @@ TEST_F(NodeTest, StaleOdometryGivesAStop) {
   ASSERT_FALSE(twists_.empty());
   EXPECT_EQ(twists_.back().linear.x, 0.0);
   EXPECT_EQ(twists_.back().angular.z, 0.0);
+}
+
+// Odometry that comes 0.3 s after its cloud: the cloud waits for it (~odom_wait 5 s) and is
+// paired with it, not with the previous one.
+TEST_F(NodeTest, CloudWaitsForItsOdometry) {
+  startNode({"_odom_wait:=5.0"});
+  sim::Env env(env_cfg_);
+  env.reset(7);
+  const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
+  ASSERT_NO_FATAL_FAILURE(connectAndSendGoal(goal));
+  for (int k = 0; k < 3 && !HasFailure(); ++k) {
+    const NavResult r = playStep(env, goal, 0.0, true, /*odometry_after_s=*/0.3);
+    ASSERT_EQ(r.diag.status, NavStatus::Ok) << r.diag.message;
+    env.step(r.diag.action);
+  }
+  EXPECT_EQ(twists_.size(), 3u);
 }
 
 // A cloud with no odometry ever received: a stop, status no_odometry.
