@@ -79,6 +79,7 @@ class PlainTopView {
     }
     x0_ = x0 - 3.5, y0_ = y0 - 3.5;
     const double w = x1 - x0 + 7.0, h = y1 - y0 + 7.0;
+    if (!(w < 1e5 && h < 1e5)) throw NavigatorError("the poses and the goal span more than 100 km: not one recording");
     px_ = std::min(60.0, 480.0 / std::max(w, h));
     size_ = cv::Size(static_cast<int>(std::ceil(w * px_)), static_cast<int>(std::ceil(h * px_)));
   }

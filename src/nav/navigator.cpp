@@ -507,7 +507,7 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     std::string note;
     if (m.has_last) {
       const double gap = stamp - m.last_stamp;
-      d.dropped_frames = std::max(0, static_cast<int>(std::lround(gap / cfg.period_s)) - 1);
+      d.dropped_frames = static_cast<int>(std::lround(std::clamp(gap / cfg.period_s, 1.0, 1e9))) - 1;
       if (gap > cfg.max_frame_gap_s) {
         m.perception.restartHistory();
         m.policy.reset();

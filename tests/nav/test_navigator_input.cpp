@@ -16,6 +16,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <limits>
 
 namespace drqn {
@@ -66,7 +68,6 @@ Cloud nanCloud(int w, int h) {
 // A wall 2 m ahead in the camera frame: z = 2 everywhere in a 80 x 60 grid (the default mount
 // sees it across the image).
 Cloud wallCloud() {
-  const NavigatorConfig cfg;
   Cloud c(80, 60);
   for (int v = 0; v < 60; ++v) {
     for (int u = 0; u < 80; ++u) {
@@ -276,7 +277,10 @@ TEST(NavigatorModel, MismatchesAreClearErrors) {
   rl::NetworkConfig actions9 = rl::drqnConfig();
   actions9.num_actions = 9;
   EXPECT_TRUE(contains(errorOf([&] { Navigator(modelFile("actions9", actions9), NavigatorConfig{}); }), "9 actions"));
-  EXPECT_TRUE(contains(errorOf([&] { Navigator(modelFile("ppo", rl::ppoConfig()), NavigatorConfig{}); }), "Q-network"));
+  rl::NetworkConfig wide = rl::drqnConfig();
+  wide.map_width = 80;
+  const std::string ew = errorOf([&] { Navigator(modelFile("wide", wide), NavigatorConfig{}); });
+  EXPECT_TRUE(contains(ew, "60x80")) << ew;
 
   const std::string missing = (fs::temp_directory_path() / "drqn_no_such_model.bin").string();
   const std::string em = errorOf([&] { Navigator(missing, NavigatorConfig{}); });

@@ -155,7 +155,7 @@ struct NavDiagnostics {
   NavStatus status = NavStatus::Ok;
   std::string message;                ///< why, for any status but Ok (also notes on Ok: a restarted history)
   int action = -1;                    ///< a = 7·i_v + i_ω, −1 when the policy did not run
-  std::vector<float> q_values;        ///< the 28 Q-values of the policy, empty when it did not run
+  std::vector<float> q_values;        ///< the 28 Q-values (logits for an actor-critic model), empty when the policy did not run
   cv::Mat costmap;                    ///< CV_8UC1 rows x cols (60 x 60), DESIGN.md encoding; empty before the first frame
   std::size_t points_in = 0;          ///< points of the input cloud (NaN included)
   std::size_t points_kept = 0;        ///< points after the filter pipeline
@@ -179,7 +179,8 @@ class Navigator {
  public:
   /// Loads a model file (docs/model-format.md) and validates the configuration. Throws
   /// NavigatorError for an unreadable model or one that does not fit (map size, state size,
-  /// action count, network kind), naming the file and the mismatch.
+  /// action count, or what nav::ModelPolicy::checkCompatible checks besides), naming the file
+  /// and the mismatch.
   Navigator(const std::string& model_path, const NavigatorConfig& config);
   ~Navigator();
   Navigator(Navigator&&) noexcept;
