@@ -104,8 +104,13 @@ Cloud loadPcd(const std::string& path) {
   pcl::console::setVerbosityLevel(verbosity);
   if (rc < 0) throw Error(path + ": not a valid PCD file (corrupt header or data)");
   for (const char* field : {"x", "y", "z"}) {
-    if (pcl::getFieldIndex(blob, field) < 0) {
-      throw Error(path + ": PCD has no '" + field + "' field");
+    const int index = pcl::getFieldIndex(blob, field);
+    if (index < 0) throw Error(path + ": PCD has no '" + field + "' field");
+    // PCL would leave a coordinate of another type at 0 with a warning: refuse it instead.
+    const auto& f = blob.fields[static_cast<std::size_t>(index)];
+    if (f.datatype != pcl::PCLPointField::FLOAT32 || f.count != 1) {
+      throw Error(path + ": PCD field '" + field + "' must be TYPE F, SIZE 4, COUNT 1 (datatype " +
+                  std::to_string(static_cast<int>(f.datatype)) + ", count " + std::to_string(f.count) + ")");
     }
   }
   if (blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height) {

@@ -70,6 +70,16 @@ TEST(Pcd, CorruptAndTruncatedFilesAreClearErrors) {
                            "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2\n";
   EXPECT_NE(errorOf(no_xyz).find("'x'"), std::string::npos) << errorOf(no_xyz);
   EXPECT_NE(errorOf(dir.string()).find("directory"), std::string::npos);
+
+  // a coordinate of another type or size would come back as 0: refused, naming the field
+  const std::string double_y = (dir / "double_y.pcd").string();
+  std::ofstream(double_y) << "VERSION .7\nFIELDS x y z\nSIZE 4 8 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+                             "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(errorOf(double_y).find("field 'y' must be TYPE F, SIZE 4"), std::string::npos) << errorOf(double_y);
+  const std::string int_z = (dir / "int_z.pcd").string();
+  std::ofstream(int_z) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F I\nCOUNT 1 1 1\nWIDTH 1\n"
+                          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(errorOf(int_z).find("field 'z'"), std::string::npos) << errorOf(int_z);
 }
 
 TEST(Pcd, SavingIntoAMissingDirectoryFailsAndWritesNothing) {
