@@ -1,5 +1,6 @@
 // drqn-eval: evaluates a trained model (or a built-in policy) on seeded episodes of the
 // random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
+#include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/version.hpp"
@@ -46,15 +47,18 @@ int main(int argc, char** argv) {
                "printing SR (success rate), ER (expected return), RT (reach time of the\n"
                "successful episodes) and AAVC (average angular velocity change)."};
   app.set_version_flag("--version", DRQN_VERSION_STRING);
-  std::string model_path, policy_name = "model", config_path, json_path, traj_dir;
+  std::string model_path, policy_name = "model", config_path, json_path, traj_dir, dwa_config_path;
   std::vector<std::string> scenarios;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
   bool no_noise = false, quiet = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
-  app.add_option("--policy", policy_name, "model | greedy (straight to the goal, blind)")
-      ->check(CLI::IsMember({"model", "greedy"}))
+  app.add_option("--policy", policy_name,
+                 "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
+      ->check(CLI::IsMember({"model", "greedy", "dwa"}))
       ->capture_default_str();
+  app.add_option("--dwa-config", dwa_config_path,
+                 "DWA parameters (YAML map, or a 'dwa:' map in the file; docs/training.md); default: built-in");
   app.add_option("--scenario", scenarios, "random | office | coffee | all | FILE.yaml (repeatable)")
       ->required();
   app.add_option("--episodes", episodes, "episodes per scenario")->check(CLI::PositiveNumber)
@@ -86,9 +90,14 @@ int main(int argc, char** argv) {
     }
     if (no_noise) base.noise.enabled = false;
     std::unique_ptr<nav::Policy> policy;
+    if (!dwa_config_path.empty() && policy_name != "dwa") throw nav::Error("--dwa-config needs --policy dwa");
     if (policy_name == "greedy") {
       if (!model_path.empty()) throw nav::Error("--model and --policy greedy exclude each other");
       policy = std::make_unique<nav::GreedyGoalPolicy>();
+    } else if (policy_name == "dwa") {
+      if (!model_path.empty()) throw nav::Error("--model and --policy dwa exclude each other");
+      const nav::DwaConfig dwa = dwa_config_path.empty() ? nav::DwaConfig{} : nav::DwaConfig::load(dwa_config_path);
+      policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
     } else {
       if (model_path.empty()) throw nav::Error("give --model FILE (or --policy greedy)");
       policy = std::make_unique<nav::ModelPolicy>(nav::ModelPolicy::load(model_path));
@@ -155,7 +164,10 @@ int main(int argc, char** argv) {
         }
       }
     }
-    std::cout << "policy: " << (policy_name == "greedy" ? "greedy (straight to the goal)" : model_path)
+    const std::string policy_text = policy_name == "greedy" ? "greedy (straight to the goal)"
+                                    : policy_name == "dwa"  ? "dwa (" + (dwa_config_path.empty() ? std::string("default parameters") : dwa_config_path) + ")"
+                                                            : model_path;
+    std::cout << "policy: " << policy_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);

@@ -1,4 +1,5 @@
 drqn_test(test_nav SOURCES test_evaluate.cpp DEPS drqn::nav)
+drqn_test(test_dwa SOURCES test_dwa.cpp DEPS drqn::nav)
 # Training runs of seconds to a minute: outside the sanitizer job's unit label.
 drqn_test(test_nav_train SOURCES test_trainer.cpp DEPS drqn::nav LABELS slow)
 # drqn::Navigator: equality with the closed-loop environment, bad and real-world input.
