@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the first episode")->capture_default_str();
   app.add_option("--level", level, "random family's curriculum level (default: the final one)");
   app.add_option("--config", config_path, "environment YAML (the 'env' map of a training config, "
-                 "or a file holding one); default: DESIGN.md's values");
+                 "or a file holding one); default: DESIGN.md's values, with the model's costmap "
+                 "sensing (2D slice) from its metadata");
   app.add_option("--threads", threads, "worker threads")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--json", json_path, "write the metrics as JSON here");
   app.add_option("--trajectories", traj_dir, "write top views of the first successes and every failure here");
@@ -100,7 +101,11 @@ int main(int argc, char** argv) {
       policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
     } else {
       if (model_path.empty()) throw nav::Error("give --model FILE (or --policy greedy)");
-      policy = std::make_unique<nav::ModelPolicy>(nav::ModelPolicy::load(model_path));
+      auto model = std::make_unique<nav::ModelPolicy>(nav::ModelPolicy::load(model_path));
+      // A model trained on the 2D-slice costmap is evaluated on it: from its metadata, unless an
+      // environment is given (checkCompatible then refuses one that differs).
+      if (config_path.empty()) model->applySensing(base);
+      policy = std::move(model);
     }
 
     std::vector<Target> targets;

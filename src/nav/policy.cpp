@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace drqn::nav {
 
@@ -53,11 +55,66 @@ rl::Frame newestFrame(const sim::Observation& observation, int map_rows, int map
   return f;
 }
 
+ModelInfo modelInfoFromMetadata(const std::string& metadata) {
+  ModelInfo info;
+  info.sensing_known = true;
+  const auto kv = rl::parseKeyValues(metadata);
+  auto get = [&](const char* key) -> const std::string* {
+    const auto it = kv.find(key);
+    return it == kv.end() ? nullptr : &it->second;
+  };
+  auto number = [&](const char* key) {
+    const std::string* v = get(key);
+    if (!v) throw Error(std::string("model metadata: ") + key + " is missing");
+    char* end = nullptr;
+    const double x = std::strtod(v->c_str(), &end);
+    if (end == v->c_str() || *end != '\0' || !std::isfinite(x)) {
+      throw Error(std::string("model metadata: ") + key + " = '" + *v + "' is not a number");
+    }
+    return x;
+  };
+  if (const auto* a = get("agent")) info.agent = *a;
+  if (const auto* st = get("stored_state")) info.stored_state = *st == "1";
+  if (const auto* slice = get("costmap.slice_2d")) {
+    info.slice_2d = *slice == "1";
+    if (info.slice_2d) {
+      info.slice_min_height_m = number("costmap.slice_min_height");
+      info.slice_max_height_m = number("costmap.slice_max_height");
+    }
+  }
+  return info;
+}
+
+std::string sensingMetadata(const costmap::CostmapConfig& costmap) {
+  if (!costmap.slice_2d) return "costmap.slice_2d=0\n";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "costmap.slice_2d=1\ncostmap.slice_min_height=%.17g\ncostmap.slice_max_height=%.17g\n",
+                costmap.slice_min_height_m, costmap.slice_max_height_m);
+  return buf;
+}
+
 ModelPolicy::ModelPolicy(rl::Network<float> network, bool carry_state)
-    : policy_(std::move(network), carry_state), carry_state_(carry_state) {}
+    : policy_(std::move(network), carry_state) {
+  info_.agent = policy_.network().config().kind == rl::NetworkKind::ActorCritic ? "ppo" : "dqn";
+  info_.stored_state = carry_state;
+}
+
+ModelPolicy::ModelPolicy(rl::Network<float> network, const ModelInfo& info)
+    : policy_(std::move(network), info.stored_state), info_(info) {}
 
 ModelPolicy ModelPolicy::load(const std::string& path) {
-  return ModelPolicy(rl::loadModel(path), false);
+  rl::Network<float> net = rl::loadModel(path);
+  const rl::Container c = rl::readContainer(path, rl::FileKind::Model);
+  ModelInfo info;
+  try {
+    info = modelInfoFromMetadata(c.metadata);
+  } catch (const std::exception& e) {
+    throw Error(path + ": " + e.what());
+  }
+  if (info.stored_state && net.config().lstm_hidden == 0) {
+    throw Error(path + ": metadata says stored_state=1 but the network has no LSTM");
+  }
+  return ModelPolicy(std::move(net), info);
 }
 
 void ModelPolicy::checkCompatible(const sim::EnvConfig& env) const {
@@ -75,8 +132,36 @@ void ModelPolicy::checkCompatible(const sim::EnvConfig& env) const {
   if (c.num_actions != sim::kNumActions) {
     throw Error("model has " + std::to_string(c.num_actions) + " actions, the robot 28");
   }
-  if (c.kind != rl::NetworkKind::QNetwork) {
-    throw Error("model is not a Q-network; drqn-eval runs Q-networks (DRQN, DQN)");
+  if (!info_.sensing_known) return;
+  const auto& m = env.costmap;
+  auto band = [](double lo, double hi) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g-%g m", lo, hi);
+    return std::string(buf);
+  };
+  if (info_.slice_2d && !m.slice_2d) {
+    throw Error("model was trained on the 2D-slice costmap (costmap.slice_2d, " +
+                band(info_.slice_min_height_m, info_.slice_max_height_m) +
+                "); the environment marks every height. Evaluate it with the same env.costmap "
+                "settings (drqn-eval applies them when --config is not given)");
+  }
+  if (!info_.slice_2d && m.slice_2d) {
+    throw Error("model was trained on the full 3D costmap; the environment marks only the 2D slice (" +
+                band(m.slice_min_height_m, m.slice_max_height_m) + ", costmap.slice_2d)");
+  }
+  if (info_.slice_2d && (std::fabs(info_.slice_min_height_m - m.slice_min_height_m) > 1e-9 ||
+                         std::fabs(info_.slice_max_height_m - m.slice_max_height_m) > 1e-9)) {
+    throw Error("model was trained on the 2D slice " + band(info_.slice_min_height_m, info_.slice_max_height_m) +
+                ", the environment's slice is " + band(m.slice_min_height_m, m.slice_max_height_m));
+  }
+}
+
+void ModelPolicy::applySensing(sim::EnvConfig& env) const {
+  if (!info_.sensing_known) return;
+  env.costmap.slice_2d = info_.slice_2d;
+  if (info_.slice_2d) {
+    env.costmap.slice_min_height_m = info_.slice_min_height_m;
+    env.costmap.slice_max_height_m = info_.slice_max_height_m;
   }
 }
 
@@ -88,7 +173,7 @@ int ModelPolicy::act(const sim::Observation& observation) {
 std::unique_ptr<Policy> ModelPolicy::clone() const {
   rl::Network<float> copy(policy_.network().config(), 0);
   copy.copyParametersFrom(policy_.network());
-  return std::make_unique<ModelPolicy>(std::move(copy), carry_state_);
+  return std::make_unique<ModelPolicy>(std::move(copy), info_);
 }
 
 }  // namespace drqn::nav

@@ -41,10 +41,42 @@ rl::NetworkConfig networkPreset(const std::string& name) {
   if (name == "drqn") return rl::drqnConfig();
   if (name == "dqn3") return rl::dqnConfig(3);
   if (name == "dqn1") return rl::dqnConfig(1);
-  throw Error("network: unknown preset '" + name + "' (drqn, dqn3, dqn1)");
+  if (name == "ppo3") return rl::ppoConfig(3);
+  if (name == "ppo1") return rl::ppoConfig(1);
+  throw Error("network: unknown preset '" + name + "' (drqn, dqn3, dqn1, ppo3, ppo1)");
+}
+
+rl::PpoConfig TrainConfig::ppoAgent() const {
+  rl::PpoConfig p = ppo.agent;
+  p.horizon = ppo.rollout_steps * train.num_envs;
+  p.seed = seed;
+  return p;
 }
 
 void TrainConfig::validate() const {
+  if (algorithm != "dqn" && algorithm != "ppo") bad("algorithm", "'" + algorithm + "' is neither dqn nor ppo");
+  const bool actor_critic = networkConfig().kind == rl::NetworkKind::ActorCritic;
+  if (isPpo() && !actor_critic) bad("network", "'" + network + "' is a Q-network; algorithm ppo needs ppo3 or ppo1");
+  if (!isPpo() && agent.network.kind == rl::NetworkKind::ActorCritic) {
+    bad("network", "'" + network + "' is an actor-critic; it needs algorithm: ppo");
+  }
+  if (isPpo()) {
+    const auto& p = ppo.agent;
+    if (!(p.optimizer.learning_rate > 0)) bad("ppo.learning_rate", "must be > 0");
+    if (!(p.gamma >= 0 && p.gamma < 1)) bad("ppo.gamma", "must be in [0, 1)");
+    if (!(p.lambda >= 0 && p.lambda <= 1)) bad("ppo.gae_lambda", "must be in [0, 1]");
+    if (!(p.clip > 0 && p.clip < 1)) bad("ppo.clip", "must be in (0, 1)");
+    if (!(p.value_coef >= 0)) bad("ppo.value_coef", "must be >= 0");
+    if (!(p.entropy_coef >= 0)) bad("ppo.entropy_coef", "must be >= 0");
+    if (!(p.grad_clip >= 0)) bad("ppo.grad_clip", "must be >= 0");
+    if (ppo.rollout_steps < 1) bad("ppo.rollout_steps", "must be >= 1");
+    if (p.epochs < 1) bad("ppo.epochs", "must be >= 1");
+    if (p.minibatch < 1 || static_cast<std::int64_t>(p.minibatch) >
+                               static_cast<std::int64_t>(ppo.rollout_steps) * train.num_envs) {
+      bad("ppo.minibatch", "must be in [1, rollout_steps x train.num_envs]");
+    }
+    if (p.network.lstm_hidden != 0) bad("architecture.lstm_hidden", "must be 0 for PPO (no recurrent PPO)");
+  }
   const auto& a = agent;
   if (!(a.optimizer.learning_rate > 0)) bad("agent.learning_rate", "must be > 0");
   if (!(a.gamma >= 0 && a.gamma < 1)) bad("agent.gamma", "must be in [0, 1)");
@@ -82,8 +114,12 @@ void TrainConfig::validate() const {
                                       std::to_string(env.scenario.random.finalLevel()) + ")");
   }
   try {
-    agent.network.validate();
-    agent.validate();
+    if (isPpo()) {
+      ppoAgent().validate();
+    } else {
+      agent.network.validate();
+      agent.validate();
+    }
     env.validate();
   } catch (const std::exception& e) {
     throw Error(e.what());
@@ -92,8 +128,15 @@ void TrainConfig::validate() const {
 
 TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& base_dir) {
   TrainConfig c;
-  checkKeys(root, "", {"seed", "network", "architecture", "agent", "train", "curriculum", "env"});
+  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "env"});
   read(root, "", "seed", c.seed);
+  read(root, "", "algorithm", c.algorithm);
+  if (c.algorithm != "dqn" && c.algorithm != "ppo") bad("algorithm", "'" + c.algorithm + "' is neither dqn nor ppo");
+  if (c.algorithm == "ppo" && root["agent"]) {
+    bad("agent", "DQN settings; with algorithm: ppo the agent's settings are the ppo section");
+  }
+  if (c.algorithm == "dqn" && root["ppo"]) bad("ppo", "PPO settings; set algorithm: ppo to use them");
+  if (c.algorithm == "ppo" && !root["network"]) c.network = "ppo3";
   read(root, "", "network", c.network);
   c.agent.network = networkPreset(c.network);
   // Optional changes to the preset's layer sizes (e.g. a small network for quick tests).
@@ -155,7 +198,39 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(a, "agent", "burn_in", c.agent.burn_in);
   read(a, "agent", "n_step", c.agent.n_step);
 
+  const YAML::Node p = root["ppo"];
+  checkKeys(p, "ppo", {"optimizer", "learning_rate", "gamma", "gae_lambda", "clip", "value_coef", "entropy_coef",
+                       "rollout_steps", "epochs", "minibatch", "grad_clip", "normalize_advantages"});
+  {
+    auto& pa = c.ppo.agent;
+    std::string ppo_optimizer = "adam";
+    read(p, "ppo", "optimizer", ppo_optimizer);
+    if (ppo_optimizer == "adam") {
+      pa.optimizer.kind = rl::OptimizerKind::Adam;
+    } else if (ppo_optimizer == "rmsprop") {
+      pa.optimizer.kind = rl::OptimizerKind::RmsProp;
+    } else {
+      bad("ppo.optimizer", "'" + ppo_optimizer + "' is neither adam nor rmsprop");
+    }
+    read(p, "ppo", "learning_rate", pa.optimizer.learning_rate);
+    read(p, "ppo", "gamma", pa.gamma);
+    read(p, "ppo", "gae_lambda", pa.lambda);
+    read(p, "ppo", "clip", pa.clip);
+    read(p, "ppo", "value_coef", pa.value_coef);
+    read(p, "ppo", "entropy_coef", pa.entropy_coef);
+    read(p, "ppo", "rollout_steps", c.ppo.rollout_steps);
+    read(p, "ppo", "epochs", pa.epochs);
+    read(p, "ppo", "minibatch", pa.minibatch);
+    read(p, "ppo", "grad_clip", pa.grad_clip);
+    read(p, "ppo", "normalize_advantages", pa.normalize_advantages);
+  }
+
   const YAML::Node t = root["train"];
+  if (c.algorithm == "ppo" && t) {
+    for (const char* key : {"updates_per_step", "learning_starts"}) {
+      if (t[key]) bad(std::string("train.") + key, "a DQN setting; PPO updates after every ppo.rollout_steps");
+    }
+  }
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
                          "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
                          "max_wall_s"});
@@ -186,6 +261,10 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
     throw Error(std::string("env: ") + e.what());
   }
   c.agent.seed = c.seed;
+  if (c.algorithm == "ppo") {
+    c.ppo.agent.network = c.agent.network;  // the preset with the architecture's changes
+    c.agent.network = rl::drqnConfig();     // unused
+  }
   c.validate();
   return c;
 }
@@ -208,8 +287,26 @@ TrainConfig TrainConfig::load(const std::string& path) {
 YAML::Node TrainConfig::toYaml() const {
   YAML::Node root;
   root["seed"] = seed;
+  root["algorithm"] = algorithm;
   root["network"] = network;
-  if (architecture_node) root["architecture"] = architecture_node;
+  if (architecture_node.IsMap()) root["architecture"] = architecture_node;  // (a default Node is Null, not absent)
+  if (isPpo()) {
+    const auto& pa = ppo.agent;
+    YAML::Node p;
+    p["optimizer"] = pa.optimizer.kind == rl::OptimizerKind::Adam ? "adam" : "rmsprop";
+    p["learning_rate"] = pa.optimizer.learning_rate;
+    p["gamma"] = pa.gamma;
+    p["gae_lambda"] = pa.lambda;
+    p["clip"] = pa.clip;
+    p["value_coef"] = pa.value_coef;
+    p["entropy_coef"] = pa.entropy_coef;
+    p["rollout_steps"] = ppo.rollout_steps;
+    p["epochs"] = pa.epochs;
+    p["minibatch"] = pa.minibatch;
+    p["grad_clip"] = pa.grad_clip;
+    p["normalize_advantages"] = pa.normalize_advantages;
+    root["ppo"] = p;
+  }
   YAML::Node a;
   a["optimizer"] = agent.optimizer.kind == rl::OptimizerKind::Adam ? "adam" : "rmsprop";
   a["learning_rate"] = agent.optimizer.learning_rate;
@@ -228,13 +325,15 @@ YAML::Node TrainConfig::toYaml() const {
   a["stored_state"] = agent.stored_state;
   a["burn_in"] = agent.burn_in;
   a["n_step"] = agent.n_step;
-  root["agent"] = a;
+  if (!isPpo()) root["agent"] = a;
   YAML::Node t;
   t["total_env_steps"] = train.total_env_steps;
   t["num_envs"] = train.num_envs;
   t["threads"] = train.threads;
-  t["updates_per_step"] = train.updates_per_step;
-  t["learning_starts"] = train.learning_starts;
+  if (!isPpo()) {
+    t["updates_per_step"] = train.updates_per_step;
+    t["learning_starts"] = train.learning_starts;
+  }
   t["eval_every"] = train.eval_every;
   t["eval_episodes"] = train.eval_episodes;
   t["eval_level"] = train.eval_level;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -65,8 +66,8 @@ std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
 }  // namespace
 
 struct Trainer::EnvSlot {
-  EnvSlot(int i, const sim::EnvConfig& env_config, const rl::NetworkConfig& net, std::uint64_t seed)
-      : index(i), env(env_config), selector(net, false), rng(seed * 0x9E3779B97F4A7C15ull + 977 * (i + 1)) {}
+  EnvSlot(int i, const sim::EnvConfig& env_config, const rl::NetworkConfig& net, bool carry, std::uint64_t seed)
+      : index(i), env(env_config), selector(net, carry), rng(seed * 0x9E3779B97F4A7C15ull + 977 * (i + 1)) {}
   int index;
   sim::Env env;
   rl::ActionSelector selector;
@@ -89,6 +90,11 @@ struct Trainer::EnvSlot {
   std::vector<float> done_rewards;
   double done_ret = 0.0;
   int done_level = 0;
+  // PPO: this environment's steps since the last update (policy inputs of historyFrames() maps,
+  // newest states, the steps).
+  std::vector<std::uint8_t> seg_maps;
+  std::vector<float> seg_states;
+  std::vector<rl::PpoAgent::Step> seg_steps;
 
   void pushFrame(const sim::Observation& o, int rows, int cols) {
     const rl::Frame f = newestFrame(o, rows, cols);
@@ -120,10 +126,15 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   fs::create_directories(dir, ec);
   if (ec) throw Error(out_dir_ + ": cannot create the directory (" + ec.message() + ")");
 
-  agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
+  if (config_.isPpo()) {
+    ppo_ = std::make_unique<rl::PpoAgent>(config_.ppoAgent());
+  } else {
+    agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
+  }
   level_ = config_.curriculum.enabled ? config_.curriculum.start_level : config_.env.scenario.level;
+  const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
   for (int i = 0; i < config_.train.num_envs; ++i) {
-    slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.agent.network, config_.seed));
+    slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, config_.seed));
   }
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;
@@ -138,9 +149,25 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
 
 Trainer::~Trainer() = default;
 
-const rl::DqnAgent& Trainer::agent() const { return *agent_; }
+const rl::DqnAgent& Trainer::agent() const {
+  if (!agent_) throw Error("Trainer::agent: a PPO run has no DQN agent (use network())");
+  return *agent_;
+}
+
+const rl::Network<float>& Trainer::network() const { return agent_ ? agent_->online() : ppo_->network(); }
+
+std::int64_t Trainer::updates() const { return agent_ ? agent_->updates() : ppo_->updates(); }
+
+void Trainer::saveModel(const std::string& path) const {
+  std::ostringstream meta;
+  meta << "agent=" << (ppo_ ? "ppo" : "dqn") << "\nupdates=" << updates() << "\nenv_steps=" << env_steps_
+       << "\nstored_state=" << (!ppo_ && config_.agent.stored_state ? 1 : 0) << "\n"
+       << sensingMetadata(config_.env.costmap);
+  rl::saveModel(network(), path, meta.str());
+}
 
 double Trainer::epsilon() const {
+  if (ppo_) return std::numeric_limits<double>::quiet_NaN();  // PPO explores by sampling its policy
   const auto& a = config_.agent;
   const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
   return a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
@@ -152,24 +179,64 @@ void Trainer::startEpisode(EnvSlot& s) {
   s.obs = s.env.reset(sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode));
   s.maps.clear(), s.states.clear(), s.actions.clear(), s.rewards.clear();
   s.ret = 0.0;
-  const auto& net = config_.agent.network;
+  const auto& net = config_.networkConfig();
   s.pushFrame(s.obs, net.map_height, net.map_width);
   s.selector.reset(newestFrame(s.obs, net.map_height, net.map_width));
 }
 
 void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) {
-  const auto& net = config_.agent.network;
-  const double eps = epsilon();
+  const auto& net = config_.networkConfig();
+  const rl::Network<float>& model = network();
+  const double eps = ppo_ ? 0.0 : epsilon();
+  const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
   for (std::size_t i = begin; i < end; i += stride) {
     EnvSlot& s = *slots_[i];
-    const bool explore = s.rng.uniform() < eps;
-    const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
-    const int action = explore ? random_action : s.selector.greedy(agent_->online());
+    int action = 0;
+    if (ppo_) {
+      // Sample the policy; record the input, log π(a) (log-softmax in float, as ppoLoss) and V(s).
+      const rl::Matrix<float>& logits = s.selector.evaluate(model);
+      const float value = s.selector.value();
+      const Eigen::Index A = logits.rows();
+      const float mx = logits.col(0).maxCoeff();
+      float z = 0.0f;
+      for (Eigen::Index a = 0; a < A; ++a) z += std::exp(logits(a, 0) - mx);
+      const double u = s.rng.uniform();
+      double acc = 0.0;
+      action = static_cast<int>(A) - 1;
+      for (Eigen::Index a = 0; a < A; ++a) {
+        acc += static_cast<double>(std::exp(logits(a, 0) - mx) / z);
+        if (u < acc) {
+          action = static_cast<int>(a);
+          break;
+        }
+      }
+      const float logp = logits(action, 0) - mx - std::log(z);
+      const rl::FrameHistory& h = s.selector.history();
+      for (int j = 0; j < h.frames(); ++j) s.seg_maps.insert(s.seg_maps.end(), h.map(j), h.map(j) + hw);
+      const float* st = h.state(h.frames() - 1);
+      s.seg_states.insert(s.seg_states.end(), st, st + net.state_dim);
+      s.seg_steps.push_back({action, logp, value, 0.0f, false, false, 0.0f});
+    } else {
+      const bool explore = s.rng.uniform() < eps;
+      const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
+      action = explore ? random_action : s.selector.greedy(model);
+    }
     sim::StepResult r = s.env.step(action);
     s.actions.push_back(action);
     s.rewards.push_back(static_cast<float>(r.reward));
     s.ret += r.reward;
     s.pushFrame(r.observation, net.map_height, net.map_width);
+    if (ppo_) {
+      rl::PpoAgent::Step& st = s.seg_steps.back();
+      st.reward = static_cast<float>(r.reward * config_.train.reward_scale);
+      if (r.terminated) st.terminal = st.episode_end = true;
+      if (r.truncated && !r.terminated) {  // timeout: bootstrap from the final observation
+        s.selector.push(newestFrame(r.observation, net.map_height, net.map_width), model);
+        s.selector.evaluate(model);
+        st.episode_end = true;
+        st.bootstrap = s.selector.value();
+      }
+    }
     if (r.terminated || r.truncated) {
       s.finished = true;
       s.success = r.info.success;
@@ -183,20 +250,22 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       startEpisode(s);
     } else {
       s.obs = std::move(r.observation);
-      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), agent_->online());
+      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), model);
     }
   }
 }
 
 void Trainer::finishEpisode(EnvSlot& s) {
-  const auto& net = config_.agent.network;
+  const auto& net = config_.networkConfig();
   const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
   const std::size_t steps = s.done_actions.size();
-  agent_->beginEpisode(s.frame(0, hw));
-  for (std::size_t t = 0; t < steps; ++t) {
-    const bool last = t + 1 == steps;
-    agent_->observe(s.done_actions[t], static_cast<float>(s.done_rewards[t] * config_.train.reward_scale),
-                    last && !s.timeout, s.frame(t + 1, hw));
+  if (agent_) {  // DQN: the whole episode into the sequence replay (PPO recorded it step by step)
+    agent_->beginEpisode(s.frame(0, hw));
+    for (std::size_t t = 0; t < steps; ++t) {
+      const bool last = t + 1 == steps;
+      agent_->observe(s.done_actions[t], static_cast<float>(s.done_rewards[t] * config_.train.reward_scale),
+                      last && !s.timeout, s.frame(t + 1, hw));
+    }
   }
   EpisodeLog log;
   log.env_steps = env_steps_;
@@ -230,15 +299,50 @@ void Trainer::finishEpisode(EnvSlot& s) {
   }
 }
 
+void Trainer::ppoUpdate() {
+  const auto& net = config_.networkConfig();
+  const std::size_t per_step = static_cast<std::size_t>(net.historyFrames()) * net.map_height * net.map_width;
+  double value_sum = 0.0;
+  std::size_t count = 0;
+  for (auto& slot : slots_) {
+    EnvSlot& s = *slot;
+    if (s.seg_steps.empty()) continue;
+    rl::PpoAgent::Step& last = s.seg_steps.back();
+    if (!last.episode_end) {  // the rollout ends inside an episode: bootstrap from V(now)
+      s.selector.evaluate(ppo_->network());
+      last.episode_end = true;
+      last.bootstrap = s.selector.value();
+    }
+    for (std::size_t t = 0; t < s.seg_steps.size(); ++t) {
+      ppo_->record(s.seg_maps.data() + t * per_step, s.seg_states.data() + t * static_cast<std::size_t>(net.state_dim),
+                   s.seg_steps[t]);
+      value_sum += s.seg_steps[t].value;
+      ++count;
+    }
+    s.seg_maps.clear(), s.seg_states.clear(), s.seg_steps.clear();
+  }
+  rl::setThreads(config_.train.threads);
+  const rl::PpoStats st = ppo_->update();
+  const auto& p = config_.ppo.agent;
+  const double loss = st.policy_loss + p.value_coef * st.value_loss - p.entropy_coef * st.entropy;
+  loss_sum_ += loss;
+  q_sum_ += count ? value_sum / static_cast<double>(count) : 0.0;
+  ++loss_count_;
+  last_loss_ = loss;
+}
+
 void Trainer::evaluate() {
   sim::EnvConfig env = config_.env;
   if (env.scenario.family == sim::Family::Random && !env.scenario.fixed) {
     env.scenario.level = config_.train.eval_level >= 0 ? config_.train.eval_level
                                                        : env.scenario.random.finalLevel();
   }
-  rl::Network<float> copy(config_.agent.network, 0);
-  copy.copyParametersFrom(agent_->online());
-  ModelPolicy policy(std::move(copy));
+  rl::Network<float> copy(config_.networkConfig(), 0);
+  copy.copyParametersFrom(network());
+  ModelInfo info;  // sensing not recorded: the evaluation uses this run's own environment
+  info.agent = ppo_ ? "ppo" : "dqn";
+  info.stored_state = !ppo_ && config_.agent.stored_state;
+  ModelPolicy policy(std::move(copy), info);
   EvalOptions opt;
   opt.episodes = config_.train.eval_episodes;
   opt.first_seed = config_.train.eval_seed;
@@ -247,7 +351,7 @@ void Trainer::evaluate() {
   const auto results = runEpisodes(env, policy, opt);
   EvalLog e;
   e.env_steps = env_steps_;
-  e.updates = agent_->updates();
+  e.updates = updates();
   e.level = level_;
   e.metrics = summarize("heldout", results);
   e.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
@@ -256,7 +360,7 @@ void Trainer::evaluate() {
   const double score = e.metrics.success_rate * 1e6 + e.metrics.expected_return;
   if (score > best_eval_) {
     best_eval_ = score;
-    agent_->saveModel((fs::path(out_dir_) / "model.bin").string());
+    saveModel((fs::path(out_dir_) / "model.bin").string());
   }
 }
 
@@ -297,8 +401,10 @@ void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const 
     for (auto& s : slots_) {
       if (s->finished) finishEpisode(*s);
     }
-    // Learner: updates at the configured replay ratio, on all threads.
-    if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
+    // Learner: PPO after every rollout; DQN updates at the configured replay ratio, on all threads.
+    if (ppo_) {
+      if (static_cast<int>(slots_.front()->seg_steps.size()) >= config_.ppo.rollout_steps) ppoUpdate();
+    } else if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
       update_debt_ += static_cast<double>(n) * config_.train.updates_per_step;
       rl::setThreads(threads);
       while (update_debt_ >= 1.0) {
@@ -340,7 +446,7 @@ Progress Trainer::progress() const {
   p.env_steps = env_steps_;
   p.total_env_steps = config_.train.total_env_steps;
   p.episodes = static_cast<std::int64_t>(episodes_.size());
-  p.updates = agent_->updates();
+  p.updates = updates();
   p.level = level_;
   int sum = 0, count = 0;
   for (auto it = episodes_.rbegin(); it != episodes_.rend() && count < config_.curriculum.window; ++it) {
@@ -383,7 +489,7 @@ void Trainer::appendLogs() {
 }
 
 void Trainer::writeCurve() const {
-  CurveSeries s = seriesFromLogs("drqn", episodes_, evals_);
+  CurveSeries s = seriesFromLogs(ppo_ ? "ppo" : config_.network, episodes_, evals_);
   writeCurvePng((fs::path(out_dir_) / "curve.png").string(), {s}, config_.curriculum.window);
 }
 
@@ -391,7 +497,13 @@ void Trainer::writeCheckpoint() {
   const fs::path dir(out_dir_);
   appendLogs();
   if (!episodes_.empty()) writeCurve();
-  agent_->saveCheckpoint((dir / "checkpoint.bin.tmp").string(), /*include_replay=*/true);
+  if (agent_) {
+    agent_->saveCheckpoint((dir / "checkpoint.bin.tmp").string(), /*include_replay=*/true);
+  } else {
+    ppo_->saveCheckpoint((dir / "checkpoint.bin.tmp").string());
+  }
+  const bool slot_state = ppo_ || config_.agent.stored_state;
+  if (slot_state) writeSlotState((dir / "slots.bin").string());
   YAML::Node st;
   st["env_steps"] = env_steps_;
   st["update_debt"] = hexDouble(update_debt_);
@@ -420,11 +532,128 @@ void Trainer::writeCheckpoint() {
   fs::rename(dir / "checkpoint.bin.tmp", dir / "checkpoint.bin");
 }
 
+namespace {
+
+template <typename T>
+rl::TensorRecord rawTensor(const std::string& name, rl::DType dtype, std::vector<std::uint64_t> shape,
+                           const T* data, std::size_t count) {
+  rl::TensorRecord t;
+  t.name = name;
+  t.dtype = dtype;
+  t.shape = std::move(shape);
+  t.data.resize(count * sizeof(T));
+  if (count) std::memcpy(t.data.data(), data, count * sizeof(T));  // little-endian host (x86-64)
+  return t;
+}
+
+template <typename T>
+void readRaw(const rl::Container& c, const std::string& name, rl::DType dtype, std::size_t count, T* out) {
+  const rl::TensorRecord* t = c.find(name);
+  if (!t || t->dtype != dtype || t->data.size() != count * sizeof(T)) {
+    throw Error("slots.bin: tensor " + name + " is missing or has another size");
+  }
+  if (count) std::memcpy(out, t->data.data(), count * sizeof(T));
+}
+
+}  // namespace
+
+// slots.bin: per environment the LSTM state carried by stored-state acting and PPO's steps since
+// the last update (inputs, states, actions, log-probabilities, values, rewards, flags).
+void Trainer::writeSlotState(const std::string& path) const {
+  const auto& net = config_.networkConfig();
+  const std::size_t per_step = static_cast<std::size_t>(net.historyFrames()) * net.map_height * net.map_width;
+  const std::size_t sd = static_cast<std::size_t>(net.state_dim);
+  rl::Container c;
+  c.kind = rl::FileKind::Checkpoint;
+  c.architecture = net.toText();
+  std::ostringstream meta;
+  meta << "content=trainer_slots\nslots=" << slots_.size() << "\n";
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    const EnvSlot& s = *slots_[i];
+    const std::string k = "slot" + std::to_string(i) + ".";
+    if (s.selector.carryState()) {
+      const auto H = static_cast<std::uint64_t>(net.lstm_hidden);
+      c.tensors.push_back(rawTensor(k + "h", rl::DType::Float32, {H}, s.selector.stateH().data(), H));
+      c.tensors.push_back(rawTensor(k + "c", rl::DType::Float32, {H}, s.selector.stateC().data(), H));
+    }
+    const std::size_t n = s.seg_steps.size();
+    meta << k << "steps=" << n << "\n";
+    if (n == 0) continue;
+    std::vector<std::int32_t> actions(n);
+    std::vector<float> values(4 * n);
+    std::vector<std::uint8_t> flags(2 * n);
+    for (std::size_t t = 0; t < n; ++t) {
+      const auto& st = s.seg_steps[t];
+      actions[t] = st.action;
+      values[4 * t] = st.logp, values[4 * t + 1] = st.value, values[4 * t + 2] = st.reward, values[4 * t + 3] = st.bootstrap;
+      flags[2 * t] = st.terminal, flags[2 * t + 1] = st.episode_end;
+    }
+    const auto N = static_cast<std::uint64_t>(n);
+    c.tensors.push_back(rawTensor(k + "maps", rl::DType::UInt8, {N, per_step}, s.seg_maps.data(), n * per_step));
+    c.tensors.push_back(rawTensor(k + "states", rl::DType::Float32, {N, sd}, s.seg_states.data(), n * sd));
+    c.tensors.push_back(rawTensor(k + "actions", rl::DType::Int32, {N}, actions.data(), n));
+    c.tensors.push_back(rawTensor(k + "values", rl::DType::Float32, {N, 4}, values.data(), 4 * n));
+    c.tensors.push_back(rawTensor(k + "flags", rl::DType::UInt8, {N, 2}, flags.data(), 2 * n));
+  }
+  c.metadata = meta.str();
+  rl::writeContainer(path, c);
+}
+
+void Trainer::readSlotState(const std::string& path) {
+  if (!fs::exists(path)) throw Error(path + ": missing (needed to resume a PPO or stored-state run)");
+  const auto& net = config_.networkConfig();
+  const std::size_t per_step = static_cast<std::size_t>(net.historyFrames()) * net.map_height * net.map_width;
+  const std::size_t sd = static_cast<std::size_t>(net.state_dim);
+  try {
+    const rl::Container c = rl::readContainer(path, rl::FileKind::Checkpoint);
+    const auto kv = rl::parseKeyValues(c.metadata);
+    if (rl::requireKey(kv, "content") != "trainer_slots" || c.architecture != net.toText() ||
+        std::stoul(rl::requireKey(kv, "slots")) != slots_.size()) {
+      throw Error("written for another configuration");
+    }
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      EnvSlot& s = *slots_[i];
+      const std::string k = "slot" + std::to_string(i) + ".";
+      if (s.selector.carryState()) {
+        rl::Matrix<float> h(net.lstm_hidden, 1), cc(net.lstm_hidden, 1);
+        readRaw(c, k + "h", rl::DType::Float32, static_cast<std::size_t>(net.lstm_hidden), h.data());
+        readRaw(c, k + "c", rl::DType::Float32, static_cast<std::size_t>(net.lstm_hidden), cc.data());
+        s.selector.setCarriedState(h, cc);
+      }
+      const std::size_t n = std::stoul(rl::requireKey(kv, k + "steps"));
+      s.seg_maps.assign(n * per_step, 0);
+      s.seg_states.assign(n * sd, 0.0f);
+      s.seg_steps.assign(n, rl::PpoAgent::Step{0, 0.0f, 0.0f, 0.0f, false, false, 0.0f});
+      if (n == 0) continue;
+      std::vector<std::int32_t> actions(n);
+      std::vector<float> values(4 * n);
+      std::vector<std::uint8_t> flags(2 * n);
+      readRaw(c, k + "maps", rl::DType::UInt8, n * per_step, s.seg_maps.data());
+      readRaw(c, k + "states", rl::DType::Float32, n * sd, s.seg_states.data());
+      readRaw(c, k + "actions", rl::DType::Int32, n, actions.data());
+      readRaw(c, k + "values", rl::DType::Float32, 4 * n, values.data());
+      readRaw(c, k + "flags", rl::DType::UInt8, 2 * n, flags.data());
+      for (std::size_t t = 0; t < n; ++t) {
+        s.seg_steps[t] = {actions[t], values[4 * t], values[4 * t + 1], values[4 * t + 2],
+                          flags[2 * t] != 0, flags[2 * t + 1] != 0, values[4 * t + 3]};
+      }
+    }
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  } catch (const std::exception& e) {  // rl::FormatError, std::stoul
+    throw Error(path + ": " + e.what());
+  }
+}
+
 void Trainer::restoreCheckpoint() {
   const fs::path dir(out_dir_);
   if (!fs::exists(dir / "trainer_state.yaml")) throw Error(out_dir_ + ": trainer_state.yaml is missing");
   try {
-    agent_->loadCheckpoint((dir / "checkpoint.bin").string());
+    if (agent_) {
+      agent_->loadCheckpoint((dir / "checkpoint.bin").string());
+    } else {
+      ppo_->loadCheckpoint((dir / "checkpoint.bin").string());
+    }
   } catch (const std::exception& e) {
     throw Error(out_dir_ + "/checkpoint.bin: " + e.what() + " (was it written with this configuration?)");
   }
@@ -448,7 +677,8 @@ void Trainer::restoreCheckpoint() {
                 " environments, the configuration " + std::to_string(slots_.size()));
   }
   // Each environment is rebuilt by replaying its running episode's actions from its seed.
-  const auto& net = config_.agent.network;
+  const auto& net = config_.networkConfig();
+  const rl::Network<float>& model = network();
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     EnvSlot& s = *slots_[i];
     s.episode = envs[i]["episode"].as<std::uint64_t>();
@@ -463,12 +693,14 @@ void Trainer::restoreCheckpoint() {
       s.ret += r.reward;
       s.pushFrame(r.observation, net.map_height, net.map_width);
       s.obs = std::move(r.observation);
-      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), agent_->online());
+      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), model);
     }
     std::array<std::uint64_t, 4> rs{};
     for (int k = 0; k < 4; ++k) rs[k] = std::stoull(envs[i]["rng"][k].as<std::string>());
     s.rng.setState(rs);
   }
+  // PPO's partial rollouts and the carried LSTM states of stored-state acting.
+  if (ppo_ || config_.agent.stored_state) readSlotState((dir / "slots.bin").string());
   // Logs written at the checkpoint.
   for (const auto& r : readCsv(dir / "log.csv")) {
     if (r.size() < 12) continue;

@@ -62,6 +62,15 @@ void ActionSelector::push(const Frame& next, const Network<float>& net) {
   evaluated_ = false;
 }
 
+void ActionSelector::setCarriedState(const Matrix<float>& h, const Matrix<float>& c) {
+  if (!carry_) throw ConfigError("ActionSelector::setCarriedState: not in carry mode");
+  if (h.rows() != h_.rows() || h.cols() != 1 || c.rows() != c_.rows() || c.cols() != 1)
+    throw ShapeError("ActionSelector::setCarriedState: expected (" + std::to_string(h_.rows()) + ", 1) states");
+  h_ = h;
+  c_ = c;
+  evaluated_ = false;
+}
+
 const Matrix<float>& ActionSelector::evaluate(const Network<float>& net) {
   const detail::SequentialScope sequential;
   if (incremental_) {
@@ -95,9 +104,7 @@ int ActionSelector::greedy(const Network<float>& net) {
   return static_cast<int>(best);
 }
 
-QPolicy::QPolicy(Network<float> net, bool carry_state) : net_(std::move(net)), sel_(net_.config(), carry_state) {
-  if (net_.config().kind != NetworkKind::QNetwork) throw ConfigError("QPolicy: not a Q-network");
-}
+QPolicy::QPolicy(Network<float> net, bool carry_state) : net_(std::move(net)), sel_(net_.config(), carry_state) {}
 
 int QPolicy::act(const Frame& f) {
   if (!started_) {

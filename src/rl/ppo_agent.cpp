@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <sstream>
 
 namespace drqn::rl {
 
@@ -101,9 +102,29 @@ void PpoAgent::observe(int action, float reward, bool terminal, const Frame& nex
   awaiting_observe_ = false;
 }
 
+void PpoAgent::record(const std::uint8_t* maps, const float* state, const Step& step) {
+  if (running_) throw Error("PpoAgent::record: an episode of act() is running");
+  if (rolloutFull()) throw Error("PpoAgent::record: rollout full, call update()");
+  if (step.action < 0 || step.action >= config_.network.num_actions) {
+    throw Error("PpoAgent::record: action " + std::to_string(step.action) + " out of range");
+  }
+  if (!std::isfinite(step.logp) || !std::isfinite(step.value) || !std::isfinite(step.reward) ||
+      !std::isfinite(step.bootstrap)) {
+    throw Error("PpoAgent::record: a value of the step is not finite");
+  }
+  const NetworkConfig& n = config_.network;
+  const std::size_t bytes = static_cast<std::size_t>(n.historyFrames()) * n.map_height * n.map_width;
+  maps_.insert(maps_.end(), maps, maps + bytes);
+  states_.insert(states_.end(), state, state + n.state_dim);
+  steps_.push_back(step);
+}
+
 PpoStats PpoAgent::update() {
   const int N = static_cast<int>(steps_.size());
   if (N == 0) throw Error("PpoAgent::update: empty rollout");
+  if (!running_ && !steps_.back().episode_end) {
+    throw Error("PpoAgent::update: the last recorded step must end its segment (episode_end, bootstrap)");
+  }
   // value after the last step, for a rollout cut inside an episode
   float last_value = 0;
   if (!steps_.back().episode_end) {
@@ -189,6 +210,7 @@ PpoStats PpoAgent::update() {
   maps_.clear();
   states_.clear();
   awaiting_observe_ = false;
+  ++updates_;
   return st;
 }
 
@@ -250,5 +272,53 @@ template double ppoLoss<double>(const Matrix<double>&, const Matrix<double>&, co
                                 double, Matrix<double>&, Matrix<double>&, PpoStats*);
 
 void PpoAgent::saveModel(const std::string& path) const { rl::saveModel(net_, path, "agent=ppo\n"); }
+
+void PpoAgent::saveCheckpoint(const std::string& path) const {
+  if (!steps_.empty()) throw Error("PpoAgent::saveCheckpoint: the rollout holds steps; call it between rollouts");
+  Container c;
+  c.kind = FileKind::Checkpoint;
+  c.architecture = net_.config().toText();
+  const auto rs = rng_.state();
+  std::ostringstream meta;
+  meta << "agent=ppo\nupdates=" << updates_ << "\noptimizer_steps=" << opt_.steps() << "\nrng=" << rs[0] << ","
+       << rs[1] << "," << rs[2] << "," << rs[3] << "\n";
+  c.metadata = meta.str();
+  appendParameters(net_, "net.", c.tensors);
+  auto params = const_cast<Network<float>&>(net_).parameters();
+  for (auto& t : opt_.state(params)) c.tensors.push_back(toTensor("optimizer." + t.name, t.value));
+  writeContainer(path, c);
+}
+
+void PpoAgent::loadCheckpoint(const std::string& path) {
+  const Container c = readContainer(path, FileKind::Checkpoint);
+  if (c.architecture != net_.config().toText())
+    throw FormatError(path + ": checkpoint architecture differs from the agent's network");
+  try {
+    const auto kv = parseKeyValues(c.metadata);
+    if (requireKey(kv, "agent") != "ppo") throw FormatError("not a PPO checkpoint");
+    loadParameters(c, "net.", net_);
+    std::vector<Optimizer::NamedTensor> st;
+    for (const auto& t : c.tensors)
+      if (t.name.rfind("optimizer.", 0) == 0)
+        st.push_back({t.name.substr(10), fromTensor(t, static_cast<Eigen::Index>(t.shape.at(0)),
+                                                    static_cast<Eigen::Index>(t.shape.at(1)))});
+    opt_.setState(net_.parameters(), st, std::stoll(requireKey(kv, "optimizer_steps")));
+    updates_ = std::stoll(requireKey(kv, "updates"));
+    std::array<std::uint64_t, 4> rs{};
+    std::istringstream r(requireKey(kv, "rng"));
+    char comma;
+    r >> rs[0] >> comma >> rs[1] >> comma >> rs[2] >> comma >> rs[3];
+    if (!r) throw FormatError("bad rng state");
+    rng_.setState(rs);
+  } catch (const FormatError& e) {
+    throw FormatError(path + ": " + e.what());
+  } catch (const std::logic_error& e) {  // std::stoll / at
+    throw FormatError(path + ": bad checkpoint metadata (" + e.what() + ")");
+  }
+  steps_.clear();
+  maps_.clear();
+  states_.clear();
+  running_ = awaiting_observe_ = false;
+}
 
 }  // namespace drqn::rl

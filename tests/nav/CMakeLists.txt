@@ -1,7 +1,9 @@
 drqn_test(test_nav SOURCES test_evaluate.cpp DEPS drqn::nav)
 drqn_test(test_dwa SOURCES test_dwa.cpp DEPS drqn::nav)
+drqn_test(test_nav_configs SOURCES test_configs.cpp DEPS drqn::nav)
 # Training runs of seconds to a minute: outside the sanitizer job's unit label.
 drqn_test(test_nav_train SOURCES test_trainer.cpp DEPS drqn::nav LABELS slow)
+drqn_test(test_nav_baselines SOURCES test_baselines.cpp DEPS drqn::nav LABELS slow)
 # drqn::Navigator: equality with the closed-loop environment, bad and real-world input.
 drqn_test(test_navigator SOURCES test_navigator.cpp test_navigator_input.cpp DEPS drqn::nav)
 # Bounded fuzzing (a few seconds each, fixed seeds) of the recording's CSV readers and of PCD frames.

@@ -56,28 +56,54 @@ class ScriptedPolicy : public Policy {
   std::size_t next_ = 0;
 };
 
-/// Greedy actions of a trained Q-network (DRQN, 3-frame or 1-frame DQN) on the newest costmap
-/// of each observation and the goal/velocity state; the network keeps its own frame history.
+/// What a model file records about its training (metadata keys, docs/model-format.md).
+struct ModelInfo {
+  std::string agent = "dqn";  ///< `agent`: dqn (DRQN / DQN) or ppo
+  bool stored_state = false;  ///< `stored_state=1`: act with the LSTM state carried (R2D2)
+  /// Whether the sensing below is known: true for every model file (a file without the
+  /// costmap keys predates the 2D option and was trained on the full 3D costmap), false for a
+  /// network built in memory, which is then not checked.
+  bool sensing_known = false;
+  bool slice_2d = false;             ///< `costmap.slice_2d=1`: trained on the 2D-slice costmap
+  double slice_min_height_m = 0.0;   ///< `costmap.slice_min_height`
+  double slice_max_height_m = 0.0;   ///< `costmap.slice_max_height`
+};
+
+/// Reads ModelInfo from a model file's metadata text (unknown keys are ignored).
+ModelInfo modelInfoFromMetadata(const std::string& metadata);
+/// The costmap keys of ModelInfo for `costmap` as metadata lines (what drqn-train writes).
+std::string sensingMetadata(const costmap::CostmapConfig& costmap);
+
+/// Greedy actions of a trained network on the newest costmap of each observation and the
+/// goal/velocity state; the network keeps its own frame history. Q-networks (DRQN, 3-frame or
+/// 1-frame DQN): argmax of the Q-values; actor-critics (PPO): argmax of the policy logits.
 class ModelPolicy : public Policy {
  public:
   /// carry_state: the R2D2 acting mode, for networks trained with stored states.
   explicit ModelPolicy(rl::Network<float> network, bool carry_state = false);
-  /// Reads a model file (docs/model-format.md); throws rl's FormatError naming the file.
+  ModelPolicy(rl::Network<float> network, const ModelInfo& info);
+  /// Reads a model file (docs/model-format.md) and its metadata: acts in carry mode when the
+  /// model was trained with stored states. Throws rl's FormatError naming the file.
   static ModelPolicy load(const std::string& path);
 
   /// Throws Error unless the network reads maps of the environment's costmap size, a 4-value
-  /// state and 28 actions.
+  /// state and 28 actions, and (models from files) the environment's costmap marks what the
+  /// model was trained on: the 2D slice with the same band, or the full 3D costmap.
   void checkCompatible(const sim::EnvConfig& env) const;
+  /// Sets the environment's costmap sensing (the 2D slice) to the model's; no change when the
+  /// sensing is not known.
+  void applySensing(sim::EnvConfig& env) const;
 
   void reset() override { policy_.reset(); }
   int act(const sim::Observation& observation) override;
   std::unique_ptr<Policy> clone() const override;
   std::string name() const override { return "model"; }
   const rl::QPolicy& qPolicy() const { return policy_; }
+  const ModelInfo& info() const { return info_; }
 
  private:
   rl::QPolicy policy_;
-  bool carry_state_;
+  ModelInfo info_;
 };
 
 /// The rl view of the newest map of an observation (borrowed pointers into it).

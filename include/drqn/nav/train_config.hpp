@@ -3,6 +3,7 @@
 #pragma once
 
 #include "drqn/rl/dqn_agent.hpp"
+#include "drqn/rl/ppo_agent.hpp"
 #include "drqn/sim/env.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -38,19 +39,37 @@ struct CurriculumConfig {
   double threshold = 0.8;
 };
 
+/// PPO settings (algorithm: ppo): rl::PpoConfig's, the rollout counted per environment.
+struct PpoTrainConfig {
+  /// network, optimizer, gamma, lambda, clip, value/entropy coefficients, epochs, minibatch,
+  /// grad_clip, normalize_advantages; its horizon and seed are set by TrainConfig::ppoAgent().
+  rl::PpoConfig agent;
+  int rollout_steps = 256;  ///< steps of every environment between two updates
+};
+
 struct TrainConfig {
   std::uint64_t seed = 0;
-  std::string network = "drqn";  ///< preset: drqn | dqn3 | dqn1
+  /// dqn: double (dueling) DQN / DRQN from the sequence replay (the `agent` section);
+  /// ppo: PPO on rollouts of all environments (the `ppo` section).
+  std::string algorithm = "dqn";
+  std::string network = "drqn";  ///< preset: drqn | dqn3 | dqn1 (dqn), ppo3 | ppo1 (ppo)
   rl::DqnConfig agent;
+  PpoTrainConfig ppo;
   LoopConfig train;
   CurriculumConfig curriculum;
   sim::EnvConfig env;
 
+  bool isPpo() const { return algorithm == "ppo"; }
+  /// The network trained: agent.network (dqn) or ppo.agent.network (ppo).
+  const rl::NetworkConfig& networkConfig() const { return isPpo() ? ppo.agent.network : agent.network; }
+  /// The PpoAgent's configuration: ppo.agent with horizon = rollout_steps · num_envs and the seed.
+  rl::PpoConfig ppoAgent() const;
   /// Throws Error naming the first bad key or value.
   void validate() const;
-  /// Parses the file layout of data/configs/*.yaml: seed, network, agent {...}, train {...},
-  /// curriculum {...}, env {...} (sim::EnvConfig keys). Unknown keys, wrong types and values out
-  /// of range throw Error naming the key ("agent.learning_rate: ...").
+  /// Parses the file layout of data/configs/*.yaml: seed, algorithm, network, architecture,
+  /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, env {...}
+  /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
+  /// other algorithm throw Error naming the key ("agent.learning_rate: ...").
   static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");
   static TrainConfig load(const std::string& path);
   /// The resolved configuration: every agent, train and curriculum value, and the env section
@@ -61,7 +80,8 @@ struct TrainConfig {
   YAML::Node architecture_node;  ///< the architecture section as read, if any
 };
 
-/// Network presets by name: "drqn" (the paper's), "dqn3" (3 maps as channels), "dqn1".
+/// Network presets by name: "drqn" (the paper's), "dqn3" (3 maps as channels), "dqn1", and the
+/// actor-critics "ppo3" (3 maps as channels, the paper's improved PPO) and "ppo1".
 rl::NetworkConfig networkPreset(const std::string& name);
 
 }  // namespace drqn::nav

@@ -1,7 +1,9 @@
 /// @file trainer.hpp  The training loop of drqn-train: N environments stepped on worker
 /// threads with ε-greedy actions of the online network, whole episodes stored in the
 /// agent's sequence replay, gradient updates at a fixed replay ratio, the curriculum over the
-/// random family's levels, held-out evaluations, checkpoints that resume exactly.
+/// random family's levels, held-out evaluations, checkpoints that resume exactly. With
+/// algorithm: ppo the same loop samples actions from the policy, collects ppo.rollout_steps
+/// steps of every environment and runs a PPO update on them.
 #pragma once
 
 #include "drqn/nav/evaluate.hpp"
@@ -24,8 +26,11 @@ struct EpisodeLog {
   double episode_return = 0.0;  ///< unscaled reward
   bool success = false, collision = false, timeout = false;
   int length = 0;
-  double epsilon = 0.0;
-  double mean_loss = 0.0;  ///< over the updates since the previous logged episode (NaN: none)
+  double epsilon = 0.0;     ///< exploration rate (DQN); NaN for PPO, which samples its policy
+  /// Over the updates since the previous logged episode (NaN: none). DQN: TD loss and mean
+  /// Q(s, a); PPO: the clipped objective (policy + value_coef·value − entropy_coef·entropy
+  /// terms) and the mean critic value V(s) of the rollout.
+  double mean_loss = 0.0;
   double mean_q = 0.0;
   double wall_s = 0.0;
 };
@@ -51,8 +56,10 @@ struct Progress {
 class Trainer {
  public:
   /// Prepares `out_dir`: a fresh run refuses a directory that already holds a run
-  /// (checkpoint.bin or log.csv) unless `resume`; resume restores the last checkpoint.
-  /// Throws Error on a bad directory or a checkpoint of another configuration.
+  /// (checkpoint.bin or log.csv) unless `resume`; resume restores the last checkpoint
+  /// (checkpoint.bin, trainer_state.yaml and, for PPO and stored-state runs, slots.bin with
+  /// the partial rollouts and the carried LSTM states). Throws Error on a bad directory or a
+  /// checkpoint of another configuration or algorithm.
   Trainer(const TrainConfig& config, const std::string& out_dir, bool resume);
   ~Trainer();
 
@@ -64,7 +71,13 @@ class Trainer {
 
   const std::vector<EpisodeLog>& episodes() const { return episodes_; }
   const std::vector<EvalLog>& evaluations() const { return evals_; }
+  /// The DQN agent; throws Error for a PPO run.
   const rl::DqnAgent& agent() const;
+  /// The network that acts: the DQN agent's online network or the PPO policy.
+  const rl::Network<float>& network() const;
+  /// Writes network() as a model file with the metadata drqn-eval reads (agent, counters,
+  /// stored_state, the costmap's 2D slice), as model.bin is written.
+  void saveModel(const std::string& path) const;
   Progress progress() const;
 
  private:
@@ -73,15 +86,20 @@ class Trainer {
   void startEpisode(EnvSlot& slot);
   void stepSlots(std::size_t begin, std::size_t end, std::size_t stride);
   void finishEpisode(EnvSlot& slot);
+  void ppoUpdate();
   void evaluate();
   void writeCheckpoint();
   void restoreCheckpoint();
+  void writeSlotState(const std::string& path) const;
+  void readSlotState(const std::string& path);
   void appendLogs();
   void writeCurve() const;
+  std::int64_t updates() const;
 
   TrainConfig config_;
   std::string out_dir_;
   std::unique_ptr<rl::DqnAgent> agent_;
+  std::unique_ptr<rl::PpoAgent> ppo_;
   std::vector<std::unique_ptr<EnvSlot>> slots_;
   std::int64_t env_steps_ = 0;
   double update_debt_ = 0.0;

@@ -36,6 +36,10 @@ class ActionSelector {
   /// Carry mode: LSTM state before the newest frame (lstm_hidden, 1); zeros in window mode.
   const Matrix<float>& stateH() const { return h_; }
   const Matrix<float>& stateC() const { return c_; }
+  /// Carry mode: restores the LSTM state before the newest frame (stateH()/stateC() saved by a
+  /// checkpoint after a push()); the next evaluate() starts from it. Throws ShapeError for
+  /// another size, ConfigError in window mode.
+  void setCarriedState(const Matrix<float>& h, const Matrix<float>& c);
   bool carryState() const { return carry_; }
   /// Forget cached per-frame LSTM states (call after the network's weights changed); the
   /// next evaluate() recomputes them from the history.
@@ -56,7 +60,9 @@ class ActionSelector {
   void fillStep(int first_frame);
 };
 
-/// A trained Q-network that picks greedy actions (what drqn-eval runs). Owns its network.
+/// A trained network that picks greedy actions (what drqn-eval runs): the argmax of the
+/// Q-values, or for an actor-critic (PPO) the argmax of the policy logits, its most probable
+/// action. Owns its network.
 class QPolicy {
  public:
   /// carry_state: see ActionSelector (use what the network was trained with).
@@ -66,7 +72,7 @@ class QPolicy {
   /// Pushes the frame and returns the greedy action index a = 7·i_v + i_ω. Throws
   /// ObservationError for a wrong-size frame.
   int act(const Frame& f);
-  /// Q-values (A, 1) of the last act().
+  /// Q-values (A, 1) of the last act() (policy logits for an actor-critic).
   const Matrix<float>& qValues() const { return q_; }
   const Network<float>& network() const { return net_; }
 

@@ -43,8 +43,20 @@ S ppoLoss(const Matrix<S>& logits, const Matrix<S>& value, const std::vector<int
           double value_coef, double entropy_coef, Matrix<S>& dlogits, Matrix<S>& dvalue, PpoStats* stats = nullptr);
 
 /// Loop: beginEpisode(f0); a = act(); …; observe(a, r, terminal, f1); when rolloutFull(): update().
+/// A caller that steps several environments acts itself (an ActionSelector per environment on
+/// network()) and hands the steps over with record() instead.
 class PpoAgent {
  public:
+  /// One step of the rollout.
+  struct Step {
+    int action;
+    float logp, value, reward;  ///< log π_old(action), V(s), reward
+    bool terminal, episode_end;
+    /// Value of the next observation when the episode (or the recorded segment) ended without a
+    /// terminal state: a timeout, or the end of a rollout inside an episode.
+    float bootstrap;
+  };
+
   explicit PpoAgent(const PpoConfig& config);
   const PpoConfig& config() const { return config_; }
   void beginEpisode(const Frame& first);
@@ -54,20 +66,30 @@ class PpoAgent {
   /// Records reward and terminal flag of the last sampled action and pushes the next frame.
   void observe(int action, float reward, bool terminal, const Frame& next);
   bool rolloutFull() const { return static_cast<int>(steps_.size()) >= config_.horizon; }
+  int rolloutSize() const { return static_cast<int>(steps_.size()); }
+  /// Appends a step acted by the caller. maps: historyFrames() H·W images, oldest first (the
+  /// policy's input at that step); state: the state_dim floats of the newest frame. The steps of
+  /// one environment go in consecutively, in time order, and the last step of each such segment
+  /// has episode_end set: terminal (success, collision), or bootstrap = V(next observation).
+  /// Throws Error while an episode of act() is running, when the rollout is full, or for an
+  /// action out of range or a non-finite value.
+  void record(const std::uint8_t* maps, const float* state, const Step& step);
+  /// Number of update() calls.
+  std::int64_t updates() const { return updates_; }
   /// GAE on the rollout, then `epochs` passes of shuffled minibatches; clears the rollout.
   PpoStats update();
   const Network<float>& network() const { return net_; }
   /// Policy probabilities (A, 1) of the last act().
   const Vector<float>& lastProbabilities() const { return probs_; }
   void saveModel(const std::string& path) const;
+  /// Writes the network, the optimizer state, the generator and the update count (a checkpoint
+  /// file, docs/model-format.md). Only between rollouts: throws Error when steps are recorded.
+  void saveCheckpoint(const std::string& path) const;
+  /// Restores saveCheckpoint() into an agent built with the same config; throws FormatError
+  /// naming the file when it does not fit (other architecture, not a PPO checkpoint).
+  void loadCheckpoint(const std::string& path);
 
  private:
-  struct Step {
-    int action;
-    float logp, value, reward;
-    bool terminal, episode_end;
-    float bootstrap;  // value of the next frame when the episode ended without a terminal state
-  };
   void finishEpisodeBootstrap();
   PpoConfig config_;
   Network<float> net_;
@@ -79,6 +101,7 @@ class PpoAgent {
   std::vector<float> states_;       // per step: state of the newest frame
   Vector<float> probs_;
   bool running_ = false, awaiting_observe_ = false;
+  std::int64_t updates_ = 0;
   Workspace<float> ws_;
 };
 

@@ -1,0 +1,200 @@
+// Every training configuration under data/configs/ parses and validates (what drqn-train
+// --config does first), and each comparison config differs from cpu.yaml only where its method
+// requires (docs/training.md "Baselines"). Also the PPO section's validation and the model
+// metadata that carries the costmap's 2D slice to drqn-eval.
+#include "drqn/nav/trainer.hpp"
+
+#include "drqn/rl/serialize.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+namespace drqn::nav {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kConfigs = fs::path(DRQN_SOURCE_DIR) / "data" / "configs";
+
+TrainConfig load(const std::string& name) { return TrainConfig::load((kConfigs / name).string()); }
+
+TEST(Configs, EveryFileParsesAndValidates) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(kConfigs)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    TrainConfig c;
+    ASSERT_NO_THROW(c = TrainConfig::load(entry.path().string()));
+    EXPECT_NO_THROW(c.validate());
+    // The resolved configuration (what drqn-train writes to DIR/config.yaml) reads back the same.
+    const TrainConfig again = TrainConfig::fromYaml(c.toYaml(), kConfigs.string());
+    EXPECT_EQ(YAML::Dump(again.toYaml()), YAML::Dump(c.toYaml()));
+    ++n;
+  }
+  EXPECT_GE(n, 9);  // cpu, paper, tiny and the six comparison configs
+}
+
+// The resolved configuration as flat "section.key: value" lines.
+std::map<std::string, std::string> flat(const YAML::Node& node, const std::string& prefix = "") {
+  std::map<std::string, std::string> out;
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const auto sub = flat(kv.second, prefix + kv.first.as<std::string>() + ".");
+      out.insert(sub.begin(), sub.end());
+    }
+  } else {
+    out[prefix.substr(0, prefix.size() - 1)] = YAML::Dump(node);
+  }
+  return out;
+}
+
+// Keys whose values differ between two resolved configurations (present in either).
+std::set<std::string> differences(const TrainConfig& a, const TrainConfig& b) {
+  const auto fa = flat(a.toYaml()), fb = flat(b.toYaml());
+  std::set<std::string> keys;
+  for (const auto& [k, v] : fa) {
+    const auto it = fb.find(k);
+    if (it == fb.end() || it->second != v) keys.insert(k);
+  }
+  for (const auto& [k, v] : fb) {
+    if (!fa.count(k)) keys.insert(k);
+  }
+  return keys;
+}
+
+TEST(Configs, ComparisonsDifferFromCpuOnlyWhereTheMethodRequires) {
+  const TrainConfig cpu = load("cpu.yaml");
+  using Keys = std::set<std::string>;
+  EXPECT_EQ(differences(cpu, load("dqn3.yaml")), (Keys{"network", "architecture.lstm_hidden"}));
+  EXPECT_EQ(differences(cpu, load("drqn-no-lstm.yaml")), (Keys{"network", "architecture.lstm_hidden"}));
+  EXPECT_EQ(differences(cpu, load("drqn-no-curriculum.yaml")), (Keys{"curriculum.enabled", "env.scenario.level"}));
+  EXPECT_EQ(differences(cpu, load("drqn-2d.yaml")),
+            (Keys{"env.costmap.slice_2d", "env.costmap.slice_min_height", "env.costmap.slice_max_height"}));
+  EXPECT_EQ(differences(cpu, load("drqn-r2d2.yaml")), (Keys{"agent.stored_state", "agent.burn_in"}));
+  // PPO: its own agent section and algorithm, no replay-ratio keys, no curriculum (the paper's
+  // PPO); everything else (budget, environments, evaluations, environment) as cpu.yaml.
+  Keys ppo = differences(cpu, load("ppo3.yaml"));
+  for (auto it = ppo.begin(); it != ppo.end();) {
+    const bool agent_section = it->rfind("agent.", 0) == 0 || it->rfind("ppo.", 0) == 0;
+    it = agent_section ? ppo.erase(it) : std::next(it);
+  }
+  EXPECT_EQ(ppo, (Keys{"algorithm", "network", "architecture.lstm_hidden", "train.updates_per_step",
+                       "train.learning_starts", "curriculum.enabled", "env.scenario.level"}));
+}
+
+TEST(Configs, ComparisonNetworksAreTheMethods) {
+  const auto dqn3 = load("dqn3.yaml").networkConfig();
+  EXPECT_EQ(dqn3.frames_per_step, 3);
+  EXPECT_EQ(dqn3.lstm_hidden, 0);
+  EXPECT_EQ(dqn3.unroll, 1);
+  EXPECT_EQ(dqn3.convs, load("cpu.yaml").networkConfig().convs);
+  EXPECT_EQ(dqn3.fc, (std::vector<int>{256, 256}));
+  const auto dqn1 = load("drqn-no-lstm.yaml").networkConfig();
+  EXPECT_EQ(dqn1.frames_per_step, 1);
+  EXPECT_EQ(dqn1.lstm_hidden, 0);
+  const TrainConfig ppo = load("ppo3.yaml");
+  EXPECT_TRUE(ppo.isPpo());
+  EXPECT_EQ(ppo.networkConfig().kind, rl::NetworkKind::ActorCritic);
+  EXPECT_EQ(ppo.networkConfig().frames_per_step, 3);
+  EXPECT_EQ(ppo.ppoAgent().horizon, 256 * 8);
+  EXPECT_EQ(ppo.ppoAgent().minibatch, 256);
+  EXPECT_DOUBLE_EQ(ppo.ppoAgent().lambda, 0.95);
+  const TrainConfig r2d2 = load("drqn-r2d2.yaml");
+  EXPECT_TRUE(r2d2.agent.stored_state);
+  EXPECT_EQ(r2d2.agent.burn_in, 3);
+  const TrainConfig flat2d = load("drqn-2d.yaml");
+  EXPECT_TRUE(flat2d.env.costmap.slice_2d);
+  EXPECT_DOUBLE_EQ(flat2d.env.costmap.slice_min_height_m, 0.55);
+  EXPECT_DOUBLE_EQ(flat2d.env.costmap.slice_max_height_m, 0.65);
+  const TrainConfig nocur = load("drqn-no-curriculum.yaml");
+  EXPECT_FALSE(nocur.curriculum.enabled);
+  EXPECT_EQ(nocur.env.scenario.level, nocur.env.scenario.random.finalLevel());
+}
+
+std::string message(const std::string& yaml) {
+  try {
+    TrainConfig::fromYaml(YAML::Load(yaml));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Configs, PpoSettingsAreValidatedByName) {
+  EXPECT_EQ(message("{algorithm: ppo}"), "no error");  // ppo3 and the PpoConfig defaults
+  EXPECT_EQ(TrainConfig::fromYaml(YAML::Load("{algorithm: ppo}")).network, "ppo3");
+  EXPECT_NE(message("{algorithm: a2c}").find("algorithm"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, network: drqn}").find("network"), std::string::npos);
+  EXPECT_NE(message("{network: ppo3}").find("algorithm: ppo"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, agent: {batch_size: 4}}").find("agent"), std::string::npos);
+  EXPECT_NE(message("{ppo: {clip: 0.2}}").find("ppo"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, train: {updates_per_step: 0.2}}").find("train.updates_per_step"),
+            std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, train: {learning_starts: 10}}").find("train.learning_starts"),
+            std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {cliprange: 0.2}}").find("ppo.cliprange"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {clip: 0}}").find("ppo.clip"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {gae_lambda: 1.5}}").find("ppo.gae_lambda"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {gamma: 1}}").find("ppo.gamma"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {learning_rate: 0}}").find("ppo.learning_rate"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {entropy_coef: -1}}").find("ppo.entropy_coef"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {value_coef: -1}}").find("ppo.value_coef"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {epochs: 0}}").find("ppo.epochs"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {rollout_steps: 0}}").find("ppo.rollout_steps"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {rollout_steps: 8, minibatch: 65}, train: {num_envs: 8}}")
+                .find("ppo.minibatch"),
+            std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {epochs: many}}").find("ppo.epochs"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, ppo: {optimizer: sgd}}").find("ppo.optimizer"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, architecture: {lstm_hidden: 64}}").find("lstm_hidden"), std::string::npos);
+}
+
+// drqn-train's model files record the 2D slice; drqn-eval applies it, and a model evaluated on
+// another costmap is refused instead of silently scoring.
+TEST(Configs, The2DSliceTravelsWithTheModel) {
+  TrainConfig c = TrainConfig::load((kConfigs / "tiny.yaml").string());
+  c.env.costmap.slice_2d = true;
+  c.env.costmap.slice_min_height_m = 0.5;
+  c.env.costmap.slice_max_height_m = 0.7;
+  const fs::path dir = fs::temp_directory_path() / "drqn_test_configs_2d";
+  fs::remove_all(dir);
+  {
+    Trainer t(c, dir.string(), false);
+    t.saveModel((dir / "model.bin").string());
+  }
+  const ModelPolicy model = ModelPolicy::load((dir / "model.bin").string());
+  EXPECT_TRUE(model.info().sensing_known);
+  EXPECT_TRUE(model.info().slice_2d);
+  EXPECT_DOUBLE_EQ(model.info().slice_min_height_m, 0.5);
+  EXPECT_DOUBLE_EQ(model.info().slice_max_height_m, 0.7);
+  EXPECT_EQ(model.info().agent, "dqn");
+  sim::EnvConfig full;  // DESIGN.md's 3D costmap
+  try {
+    model.checkCompatible(full);
+    FAIL() << "a 2D model passed on the 3D costmap";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("2D-slice"), std::string::npos) << e.what();
+  }
+  sim::EnvConfig other = full;
+  other.costmap.slice_2d = true;  // the default band 0.55-0.65 m, not the model's
+  EXPECT_THROW(model.checkCompatible(other), Error);
+  model.applySensing(full);
+  EXPECT_NO_THROW(model.checkCompatible(full));
+  EXPECT_TRUE(full.costmap.slice_2d);
+  EXPECT_DOUBLE_EQ(full.costmap.slice_max_height_m, 0.7);
+
+  // A model without the keys (written before the option) is a 3D model.
+  const rl::Network<float> net(c.agent.network, 3);
+  rl::saveModel(net, (dir / "old.bin").string(), "agent=dqn\n");
+  const ModelPolicy old = ModelPolicy::load((dir / "old.bin").string());
+  EXPECT_FALSE(old.info().slice_2d);
+  EXPECT_THROW(old.checkCompatible(full), Error);  // full now has the slice
+  EXPECT_NO_THROW(old.checkCompatible(sim::EnvConfig{}));
+  // A network built in memory is not checked.
+  EXPECT_NO_THROW(ModelPolicy(rl::Network<float>(c.agent.network, 3)).checkCompatible(full));
+}
+
+}  // namespace
+}  // namespace drqn::nav
