@@ -68,16 +68,6 @@ foreach(module IN LISTS DRQN_MODULES)
 endforeach()
 install(TARGETS drqn EXPORT drqnTargets)
 
-# drqn::drqn: the whole library in one name (every module built), for find_package(drqn) users.
-add_library(drqn INTERFACE)
-add_library(drqn::drqn ALIAS drqn)
-foreach(module IN LISTS DRQN_MODULES)
-  if(TARGET drqn_${module})
-    target_link_libraries(drqn INTERFACE drqn_${module})
-  endif()
-endforeach()
-install(TARGETS drqn EXPORT drqnTargets)
-
 if(DRQN_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
