@@ -8,3 +8,10 @@ drqn_test(test_nav_baselines SOURCES test_baselines.cpp DEPS drqn::nav LABELS sl
 drqn_test(test_navigator SOURCES test_navigator.cpp test_navigator_input.cpp DEPS drqn::nav)
 # Bounded fuzzing (a few seconds each, fixed seeds) of the recording's CSV readers and of PCD frames.
 drqn_test(test_recording_fuzz SOURCES test_recording_fuzz.cpp DEPS drqn::nav)
+# tools/compare.sh end to end on a tiny budget: training, evaluation, tables and curves.
+if(TARGET drqn-train AND TARGET drqn-eval AND TARGET drqn-plot)
+  set(compare_dir ${PROJECT_BINARY_DIR}/test-compare)
+  add_test(NAME compare_script
+           COMMAND bash -c "rm -rf '${compare_dir}' && bash '${PROJECT_SOURCE_DIR}/tools/compare.sh' --out '${compare_dir}' --build '${PROJECT_BINARY_DIR}' --steps 64 --eval-episodes 1 --episodes 1 dqn3 ppo3 drqn-2d dwa && grep -q '2D-input DRQN' '${compare_dir}/comparison.md' && test -s '${compare_dir}/fig4_methods.png'")
+  set_tests_properties(compare_script PROPERTIES LABELS slow TIMEOUT 900)
+endif()

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -108,7 +109,7 @@ class Trainer {
   std::vector<EpisodeLog> episodes_;
   std::vector<EvalLog> evals_;
   std::size_t episodes_logged_ = 0, evals_logged_ = 0;
-  double best_eval_ = -1.0;
+  double best_eval_ = -std::numeric_limits<double>::infinity();  ///< the first evaluation always saves model.bin
   double loss_sum_ = 0.0, q_sum_ = 0.0;
   int loss_count_ = 0;
   double last_loss_ = 0.0;
