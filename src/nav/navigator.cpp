@@ -194,6 +194,7 @@ void NavigatorConfig::validate() const {
   if (frame_stack < 1) throw NavigatorError("navigator config: frame_stack = " + std::to_string(frame_stack) + " must be >= 1");
   positive(period_s, "period");
   positive(goal_tolerance_m, "goal_tolerance");
+  positive(turn_in_place_rad, "turn_in_place_deg");
   positive(stale_odometry_s, "limits.stale_odometry");
   positive(stale_cloud_s, "limits.stale_cloud");
   positive(max_frame_gap_s, "limits.max_frame_gap");
@@ -208,7 +209,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "velocity_source", "limits"});
+                    "turn_in_place_deg", "velocity_source", "limits"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -278,6 +279,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
   if (n["frame_stack"]) c.frame_stack = readInt(n["frame_stack"], "frame_stack");
   if (n["period"]) c.period_s = readFinite(n["period"], "period");
   if (n["goal_tolerance"]) c.goal_tolerance_m = readFinite(n["goal_tolerance"], "goal_tolerance");
+  if (n["turn_in_place_deg"]) c.turn_in_place_rad = readFinite(n["turn_in_place_deg"], "turn_in_place_deg") * M_PI / 180.0;
   if (n["velocity_source"]) {
     const std::string s = read<std::string>(n["velocity_source"], "velocity_source");
     if (s == "odometry") {
@@ -362,6 +364,7 @@ std::string NavigatorConfig::toYaml() const {
     << "frame_stack: " << frame_stack << "\n"
     << "period: " << num(period_s) << "\n"
     << "goal_tolerance: " << num(goal_tolerance_m) << "\n"
+    << "turn_in_place_deg: " << num(turn_in_place_rad * 180.0 / M_PI) << "\n"
     << "velocity_source: " << (velocity_source == VelocitySource::Odometry ? "odometry" : "command") << "\n"
     << "limits:\n"
     << "  stale_odometry: " << num(stale_odometry_s) << "\n  stale_cloud: " << num(stale_cloud_s)
@@ -393,6 +396,7 @@ struct Navigator::Impl {
   double last_stamp = 0.0, last_odom_stamp = 0.0;
   sim::Pose2D last_pose;
   Command last_command;
+  bool aligning = true;  // since the last reset: the goal has not yet come within turn_in_place_rad
 
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
       : cfg(c), policy(std::move(p)), perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {}
@@ -402,6 +406,7 @@ struct Navigator::Impl {
     policy.reset();
     has_last = false;
     last_command = {};
+    aligning = true;
   }
 };
 
@@ -534,8 +539,15 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
                                   : sim::Velocity{m.last_command.v, m.last_command.omega};
     const sim::Observation obs = m.perception.observation(pose, goal.x, goal.y, vel);
     const auto tp = Clock::now();
-    const int a = m.policy.act(obs);
+    int a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
     d.ms_policy = msSince(tp);
+    if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {
+      a = d.goal_bearing_rad > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal
+      note += std::string(note.empty() ? "" : "; ") + "goal " + num6(d.goal_bearing_rad * 180.0 / M_PI) +
+              " deg off the heading: turning in place";
+    } else {
+      m.aligning = false;
+    }
     const auto& q = m.policy.qPolicy().qValues();
     d.q_values.resize(static_cast<std::size_t>(q.rows()));
     for (Eigen::Index i = 0; i < q.rows(); ++i) d.q_values[static_cast<std::size_t>(i)] = q(i, 0);

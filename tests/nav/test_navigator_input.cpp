@@ -442,8 +442,13 @@ TEST(NavigatorBehaviour, GoalBehindTheRobotTurnsInPlaceThenDrives) {
   const Goal goal{s.goal_x_m, s.goal_y_m};
   std::vector<Command> commands;
   NavStatus last = NavStatus::Ok;
+  bool facing = false;          // the goal came within turn_in_place_deg (90°) of the heading
+  double turn_radius_m = 0.0;   // farthest from the start before that
   for (;;) {
     const sim::Pose2D p = env.pose();
+    const double bearing = std::remainder(std::atan2(goal.y - p.y_m, goal.x - p.x_m) - p.yaw_rad, 2 * M_PI);
+    if (std::abs(bearing) <= M_PI / 2) facing = true;
+    if (!facing) turn_radius_m = std::max(turn_radius_m, std::hypot(p.x_m - s.start_x_m, p.y_m - s.start_y_m));
     const NavResult r = nav.update(env.lastCameraCloud(), Odometry{p.x_m, p.y_m, p.yaw_rad, env.velocity().v_mps,
                                                                  env.velocity().w_radps, env.time()},
                                    goal, env.time());
@@ -456,8 +461,11 @@ TEST(NavigatorBehaviour, GoalBehindTheRobotTurnsInPlaceThenDrives) {
   for (const Command& c : commands) EXPECT_GE(c.v, 0.0);
   std::string trace;
   for (const Command& c : commands) trace += "(" + std::to_string(c.v).substr(0, 3) + "," + std::to_string(c.omega).substr(0, 4) + ") ";
+  // it turns in place toward the goal first (turn_in_place_deg), then the policy drives there
   EXPECT_EQ(commands[0].v, 0.0) << trace;
   EXPECT_NE(commands[0].omega, 0.0) << trace;
+  EXPECT_TRUE(facing) << trace;
+  EXPECT_LT(turn_radius_m, 1e-9) << trace;  // in place
   EXPECT_EQ(last, NavStatus::GoalReached) << trace;
 }
 

@@ -67,6 +67,7 @@ struct CameraIntrinsics {
 ///   frame_stack: 3                       # costmap images per observation
 ///   period: 0.2                          # control period the model was trained with, s
 ///   goal_tolerance: 0.3                  # m
+///   turn_in_place_deg: 90                # a new goal farther off the heading: turn in place first
 ///   velocity_source: odometry            # or `command`: which (v, ω) the model sees
 ///   limits:   {stale_odometry: 0.5, stale_cloud: 0.5, max_frame_gap: 1.0,
 ///              max_pose_jump: 0.3, max_yaw_jump_deg: 30}
@@ -85,6 +86,11 @@ struct NavigatorConfig {
   int frame_stack = 3;
   double period_s = 0.2;
   double goal_tolerance_m = 0.3;
+  /// After reset() (a new goal), while the goal's bearing exceeds this, the Navigator turns in
+  /// place toward it (v = 0, |ω| = 0.9 rad/s) instead of the policy's command: the model was
+  /// trained with the goal within ±60° of the start heading and cannot see behind. Once the
+  /// bearing has come within it, the policy drives until the next reset(). ≥ π disables.
+  double turn_in_place_rad = 3.14159265358979323846 / 2;
   enum class VelocitySource { Odometry, Command };
   /// Odometry: the state's (v, ω) is the odometry's measured velocity; Command: the last
   /// command the Navigator returned (what the simulator's robot executes exactly).
