@@ -1,10 +1,12 @@
 # Held-out layout (hand-written, never used in training): a lounge with low sofas (boxes),
-# two coffee tables on a central foot, stools and a pillar between start and goal.
+# two coffee tables on a central foot, stools and a pillar between start and goal. The start
+# keeps 0.8 m from the nearest table edge (the generators keep 0.5 m: the camera is blind
+# nearer than 0.8 m).
 format: drqn-scenario/1
 name: "heldout-lounge"
 family: custom
 arena: {size: [8, 6], wall_height: 1, wall_thickness: 0.1}
-start: {x: -2.0, y: 0.3, yaw_deg: 0}
+start: {x: -2.7, y: 0.3, yaw_deg: 0}
 goal: {x: 2.2, y: -0.2}
 obstacles:
   - {type: box, center: [-1.6, 1.9], size: [1.8, 0.8], height: 0.45}
