@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <vector>
 
 namespace drqn::pointcloud {
 
@@ -22,11 +23,31 @@ void checkHeader(const std::string& path) {
                                              "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS"};
   std::set<std::string> seen;
   std::string line;
+  // numbers of SIZE, COUNT, WIDTH, HEIGHT, POINTS (checked against the file's size below:
+  // PCL allocates what the header announces before it reads anything)
+  std::vector<std::uint64_t> sizes, counts;
+  std::uint64_t width = 0, height = 0, points = 0;
+  auto numbers = [&](std::istringstream& words, const std::string& first, int n) {
+    std::vector<std::uint64_t> out;
+    std::string w = first;
+    do {
+      if (w.empty() || w.find_first_not_of("0123456789") != std::string::npos || w.size() > 12) {
+        throw Error(path + ": not a valid PCD file (line " + std::to_string(n) + ": '" + w + "' is not a count)");
+      }
+      out.push_back(std::stoull(w));
+    } while (words >> w);
+    return out;
+  };
   for (int n = 1; n <= 64 && std::getline(f, line); ++n) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream words(line);
     std::string key, value;
     words >> key >> value;
+    if (key == "SIZE") sizes = numbers(words, value, n);
+    if (key == "COUNT") counts = numbers(words, value, n);
+    if (key == "WIDTH") width = numbers(words, value, n).front();
+    if (key == "HEIGHT") height = numbers(words, value, n).front();
+    if (key == "POINTS") points = numbers(words, value, n).front();
     if (key == "DATA") {
       if (value != "ascii" && value != "binary" && value != "binary_compressed") {
         throw Error(path + ": not a valid PCD file (line " + std::to_string(n) +
@@ -36,6 +57,23 @@ void checkHeader(const std::string& path) {
         if (!seen.count(required)) {
           throw Error(path + ": not a valid PCD file (no " + required + " line in the header)");
         }
+      }
+      std::uint64_t point_step = 0;
+      for (std::size_t i = 0; i < sizes.size(); ++i) point_step += sizes[i] * (i < counts.size() ? counts[i] : 1);
+      const std::uint64_t announced = std::max(width * height, points);
+      const std::streamoff at = f.tellg();
+      std::error_code ec;
+      const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+      const std::uint64_t rest = at > 0 && static_cast<std::uint64_t>(at) <= file_size ? file_size - static_cast<std::uint64_t>(at) : 0;
+      // bytes the data needs at least: binary its payload, ASCII 2 per point (a value and a
+      // line end), LZF-compressed at most about 90x smaller than its payload
+      const double need = value == "binary" ? double(announced) * double(point_step)
+                          : value == "ascii" ? 2.0 * double(announced) - 1.0
+                                             : double(announced) * double(point_step) / 100.0;
+      if (width > 0xffffffffull || height > 0xffffffffull || need > double(rest)) {
+        throw Error(path + ": PCD data is truncated or its header is inconsistent (WIDTH " + std::to_string(width) +
+                    ", HEIGHT " + std::to_string(height) + ", POINTS " + std::to_string(points) + " of " +
+                    std::to_string(point_step) + " bytes, " + std::to_string(rest) + " bytes of " + value + " data)");
       }
       return;
     }

@@ -80,6 +80,14 @@ TEST(Pcd, CorruptAndTruncatedFilesAreClearErrors) {
   std::ofstream(int_z) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F I\nCOUNT 1 1 1\nWIDTH 1\n"
                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
   EXPECT_NE(errorOf(int_z).find("field 'z'"), std::string::npos) << errorOf(int_z);
+
+  // a header announcing far more data than the file holds: refused before PCL allocates it
+  for (const char* data : {"binary", "binary_compressed", "ascii"}) {
+    const std::string huge = (dir / (std::string("huge_") + data + ".pcd")).string();
+    std::ofstream(huge) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4000000000\n"
+                           "HEIGHT 3\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 12000000000\nDATA " << data << "\n1 2 3\n";
+    EXPECT_NE(errorOf(huge).find("header is inconsistent"), std::string::npos) << data << ": " << errorOf(huge);
+  }
 }
 
 TEST(Pcd, SavingIntoAMissingDirectoryFailsAndWritesNothing) {
