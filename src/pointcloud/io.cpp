@@ -43,6 +43,9 @@ void checkHeader(const std::string& path) {
     std::istringstream words(line);
     std::string key, value;
     words >> key >> value;
+    if (seen.count(key)) {
+      throw Error(path + ": not a valid PCD file (line " + std::to_string(n) + ": a second " + key + " line)");
+    }
     if (key == "SIZE") sizes = numbers(words, value, n);
     if (key == "COUNT") counts = numbers(words, value, n);
     if (key == "WIDTH") width = numbers(words, value, n).front();

@@ -88,6 +88,10 @@ TEST(Pcd, CorruptAndTruncatedFilesAreClearErrors) {
                            "HEIGHT 3\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 12000000000\nDATA " << data << "\n1 2 3\n";
     EXPECT_NE(errorOf(huge).find("header is inconsistent"), std::string::npos) << data << ": " << errorOf(huge);
   }
+  const std::string twice = (dir / "twice.pcd").string();
+  std::ofstream(twice) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+                          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4294967296\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(errorOf(twice).find("a second POINTS line"), std::string::npos) << errorOf(twice);
 }
 
 TEST(Pcd, SavingIntoAMissingDirectoryFailsAndWritesNothing) {
