@@ -148,11 +148,10 @@ __attribute__((target("avx512f"))) double sumSqrtSmallest512(const float* v, std
   return _mm512_reduce_add_pd(acc) + static_cast<double>(k - below) * std::sqrt(static_cast<double>(x));
 }
 
-std::size_t countAtMostManyScalar(const float* d2, std::size_t m, const float* t, std::size_t* counts) {
+void countAtMostManyScalar(const float* d2, std::size_t m, const float* t, std::size_t* counts) {
   for (int j = 0; j < 8; ++j) counts[j] = 0;
   for (std::size_t i = 0; i < m; ++i)
     for (int j = 0; j < 8; ++j) counts[j] += d2[i] <= t[j];
-  return m;
 }
 
 __attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std::size_t m,

@@ -1,6 +1,8 @@
 /// @file Double DQN / DRQN agent.
 #include "drqn/rl/dqn_agent.hpp"
 
+#include "checkpoint_detail.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -199,16 +201,14 @@ void DqnAgent::saveCheckpoint(const std::string& path, bool include_replay) cons
   c.kind = FileKind::Checkpoint;
   c.architecture = online_.config().toText();
   std::ostringstream meta;
-  const auto rs = rng_.state();
   meta << "agent=dqn\nenv_steps=" << env_steps_ << "\nupdates=" << updates_ << "\nepisodes=" << episodes_
-       << "\noptimizer_steps=" << opt_.steps() << "\nrng=" << rs[0] << "," << rs[1] << "," << rs[2] << "," << rs[3]
+       << "\noptimizer_steps=" << opt_.steps() << "\nrng=" << detail::rngText(rng_)
        << "\nreplay=" << (include_replay ? 1 : 0) << "\nreplay_capacity=" << config_.replay_capacity
        << "\nstored_state=" << (config_.stored_state ? 1 : 0) << "\nburn_in=" << config_.burn_in << "\n";
   c.metadata = meta.str();
   appendParameters(online_, "online.", c.tensors);
   appendParameters(target_, "target.", c.tensors);
-  auto params = const_cast<Network<float>&>(online_).parameters();
-  for (auto& t : opt_.state(params)) c.tensors.push_back(toTensor("optimizer." + t.name, t.value));
+  detail::appendOptimizerState(opt_, const_cast<Network<float>&>(online_).parameters(), c.tensors);
   if (include_replay) replay_.save(c.tensors);
   writeContainer(path, c);
 }
@@ -225,21 +225,11 @@ void DqnAgent::loadCheckpoint(const std::string& path) {
       throw FormatError("checkpoint recurrent mode differs from the agent's config");
     loadParameters(c, "online.", online_);
     loadParameters(c, "target.", target_);
-    std::vector<Optimizer::NamedTensor> st;
-    for (const auto& t : c.tensors)
-      if (t.name.rfind("optimizer.", 0) == 0)
-        st.push_back({t.name.substr(10), fromTensor(t, static_cast<Eigen::Index>(t.shape.at(0)),
-                                                    static_cast<Eigen::Index>(t.shape.at(1)))});
-    opt_.setState(online_.parameters(), st, std::stoll(requireKey(kv, "optimizer_steps")));
+    detail::loadOptimizerState(c, opt_, online_.parameters(), std::stoll(requireKey(kv, "optimizer_steps")));
     env_steps_ = std::stoll(requireKey(kv, "env_steps"));
     updates_ = std::stoll(requireKey(kv, "updates"));
     episodes_ = std::stoll(requireKey(kv, "episodes"));
-    std::array<std::uint64_t, 4> rs{};
-    std::istringstream r(requireKey(kv, "rng"));
-    char comma;
-    r >> rs[0] >> comma >> rs[1] >> comma >> rs[2] >> comma >> rs[3];
-    if (!r) throw FormatError("bad rng state");
-    rng_.setState(rs);
+    rng_.setState(detail::parseRngText(requireKey(kv, "rng")));
     if (requireKey(kv, "replay") == "1") {
       replay_.load(c);
     } else {

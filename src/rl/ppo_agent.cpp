@@ -3,6 +3,8 @@
 
 #include "drqn/rl/serialize.hpp"
 
+#include "checkpoint_detail.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -278,14 +280,12 @@ void PpoAgent::saveCheckpoint(const std::string& path) const {
   Container c;
   c.kind = FileKind::Checkpoint;
   c.architecture = net_.config().toText();
-  const auto rs = rng_.state();
   std::ostringstream meta;
-  meta << "agent=ppo\nupdates=" << updates_ << "\noptimizer_steps=" << opt_.steps() << "\nrng=" << rs[0] << ","
-       << rs[1] << "," << rs[2] << "," << rs[3] << "\n";
+  meta << "agent=ppo\nupdates=" << updates_ << "\noptimizer_steps=" << opt_.steps() << "\nrng=" << detail::rngText(rng_)
+       << "\n";
   c.metadata = meta.str();
   appendParameters(net_, "net.", c.tensors);
-  auto params = const_cast<Network<float>&>(net_).parameters();
-  for (auto& t : opt_.state(params)) c.tensors.push_back(toTensor("optimizer." + t.name, t.value));
+  detail::appendOptimizerState(opt_, const_cast<Network<float>&>(net_).parameters(), c.tensors);
   writeContainer(path, c);
 }
 
@@ -297,19 +297,9 @@ void PpoAgent::loadCheckpoint(const std::string& path) {
     const auto kv = parseKeyValues(c.metadata);
     if (requireKey(kv, "agent") != "ppo") throw FormatError("not a PPO checkpoint");
     loadParameters(c, "net.", net_);
-    std::vector<Optimizer::NamedTensor> st;
-    for (const auto& t : c.tensors)
-      if (t.name.rfind("optimizer.", 0) == 0)
-        st.push_back({t.name.substr(10), fromTensor(t, static_cast<Eigen::Index>(t.shape.at(0)),
-                                                    static_cast<Eigen::Index>(t.shape.at(1)))});
-    opt_.setState(net_.parameters(), st, std::stoll(requireKey(kv, "optimizer_steps")));
+    detail::loadOptimizerState(c, opt_, net_.parameters(), std::stoll(requireKey(kv, "optimizer_steps")));
     updates_ = std::stoll(requireKey(kv, "updates"));
-    std::array<std::uint64_t, 4> rs{};
-    std::istringstream r(requireKey(kv, "rng"));
-    char comma;
-    r >> rs[0] >> comma >> rs[1] >> comma >> rs[2] >> comma >> rs[3];
-    if (!r) throw FormatError("bad rng state");
-    rng_.setState(rs);
+    rng_.setState(detail::parseRngText(requireKey(kv, "rng")));
   } catch (const FormatError& e) {
     throw FormatError(path + ": " + e.what());
   } catch (const std::logic_error& e) {  // std::stoll / at
