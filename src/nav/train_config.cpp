@@ -106,6 +106,17 @@ void TrainConfig::validate() const {
   if (t.checkpoint_every < 0) bad("train.checkpoint_every", "must be >= 0");
   if (!(t.reward_scale > 0)) bad("train.reward_scale", "must be > 0");
   if (!(t.max_wall_s >= 0)) bad("train.max_wall_s", "must be >= 0");
+  if (!(t.office_share >= 0 && t.office_share <= 1)) bad("train.office_share", "must be in [0, 1]");
+  if (!(t.coffee_share >= 0 && t.coffee_share <= 1)) bad("train.coffee_share", "must be in [0, 1]");
+  if (t.office_share + t.coffee_share > 0) {
+    if (env.scenario.family != sim::Family::Random || env.scenario.fixed) {
+      bad(t.office_share > 0 ? "train.office_share" : "train.coffee_share",
+          "mixes other families into the random family's episodes; env.scenario is not the random family");
+    }
+    if (!(t.office_share + t.coffee_share < 1)) {
+      bad("train.coffee_share", "train.office_share + train.coffee_share must be below 1 (the random family's share)");
+    }
+  }
   const auto& c = curriculum;
   if (c.window < 1) bad("curriculum.window", "must be >= 1");
   if (!(c.threshold > 0 && c.threshold <= 1)) bad("curriculum.threshold", "must be in (0, 1]");
@@ -233,7 +244,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   }
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
                          "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
-                         "max_wall_s"});
+                         "max_wall_s", "office_share", "coffee_share"});
   read(t, "train", "total_env_steps", c.train.total_env_steps);
   read(t, "train", "num_envs", c.train.num_envs);
   read(t, "train", "threads", c.train.threads);
@@ -246,6 +257,8 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(t, "train", "checkpoint_every", c.train.checkpoint_every);
   read(t, "train", "reward_scale", c.train.reward_scale);
   read(t, "train", "max_wall_s", c.train.max_wall_s);
+  read(t, "train", "office_share", c.train.office_share);
+  read(t, "train", "coffee_share", c.train.coffee_share);
 
   const YAML::Node cu = root["curriculum"];
   checkKeys(cu, "curriculum", {"enabled", "start_level", "window", "threshold"});
@@ -341,6 +354,8 @@ YAML::Node TrainConfig::toYaml() const {
   t["checkpoint_every"] = train.checkpoint_every;
   t["reward_scale"] = train.reward_scale;
   t["max_wall_s"] = train.max_wall_s;
+  t["office_share"] = train.office_share;
+  t["coffee_share"] = train.coffee_share;
   root["train"] = t;
   YAML::Node cu;
   cu["enabled"] = curriculum.enabled;

@@ -12,7 +12,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <thread>
 
 namespace drqn::nav {
 namespace fs = std::filesystem;
@@ -65,6 +64,13 @@ std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
 
 }  // namespace
 
+sim::Family trainingFamily(std::uint64_t episode_seed, double office_share, double coffee_share) {
+  const double u = static_cast<double>(sim::mixSeed(episode_seed ^ 0x46414D494C59ull) >> 11) * 0x1.0p-53;
+  if (u < office_share) return sim::Family::Office;
+  if (u < office_share + coffee_share) return sim::Family::Coffee;
+  return sim::Family::Random;
+}
+
 struct Trainer::EnvSlot {
   EnvSlot(int i, const sim::EnvConfig& env_config, const rl::NetworkConfig& net, bool carry, std::uint64_t seed)
       : index(i), env(env_config), selector(net, carry), rng(seed * 0x9E3779B97F4A7C15ull + 977 * (i + 1)) {}
@@ -74,6 +80,7 @@ struct Trainer::EnvSlot {
   rl::Rng rng;
   std::uint64_t episode = 0;  // index of the current episode of this environment
   int level = 0;
+  bool mixed = false;  // the running episode comes from the office-like or coffee-like generator
   sim::Observation obs;
   // The running episode: the newest map and the state of every observation, and the steps.
   std::vector<std::uint8_t> maps;
@@ -90,6 +97,7 @@ struct Trainer::EnvSlot {
   std::vector<float> done_rewards;
   double done_ret = 0.0;
   int done_level = 0;
+  bool done_mixed = false;
   // PPO: this environment's steps since the last update (policy inputs of historyFrames() maps,
   // newest states, the steps).
   std::vector<std::uint8_t> seg_maps;
@@ -176,7 +184,14 @@ double Trainer::epsilon() const {
 void Trainer::startEpisode(EnvSlot& s) {
   s.level = level_;
   s.env.setLevel(level_);
-  s.obs = s.env.reset(sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode));
+  const std::uint64_t seed = sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode);
+  const sim::Family f = trainingFamily(seed, config_.train.office_share, config_.train.coffee_share);
+  s.mixed = f != sim::Family::Random;
+  if (s.mixed) {
+    s.obs = s.env.reset(sim::generate(f, seed, 0, config_.env.scenario.random), seed);
+  } else {
+    s.obs = s.env.reset(seed);
+  }
   s.maps.clear(), s.states.clear(), s.actions.clear(), s.rewards.clear();
   s.ret = 0.0;
   const auto& net = config_.networkConfig();
@@ -246,6 +261,7 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       s.done_actions.swap(s.actions), s.done_rewards.swap(s.rewards);
       s.done_ret = s.ret;
       s.done_level = s.level;
+      s.done_mixed = s.mixed;
       ++s.episode;
       startEpisode(s);
     } else {
@@ -284,7 +300,7 @@ void Trainer::finishEpisode(EnvSlot& s) {
   s.finished = false;
 
   // Curriculum: the success rate over the last `window` episodes of the current level.
-  if (config_.curriculum.enabled && s.done_level == level_ &&
+  if (config_.curriculum.enabled && s.done_level == level_ && !s.done_mixed &&
       level_ < config_.env.scenario.random.finalLevel()) {
     window_.push_back(s.success ? 1 : 0);
     if (window_.size() > static_cast<std::size_t>(config_.curriculum.window)) window_.erase(window_.begin());
@@ -373,30 +389,13 @@ void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const 
   std::int64_t steps_at_start = env_steps_;
   while (env_steps_ < config_.train.total_env_steps && !stop.load()) {
     if (config_.train.max_wall_s > 0 && nowSeconds() - start_wall_ > config_.train.max_wall_s) break;
-    // Rollout: every environment one step, on `threads` workers, one network thread each.
-    rl::setThreads(1);
+    // Rollout: every environment one step, on `threads` workers of the rl module's thread pool
+    // (the pool the learner's kernels use: separate threads would compete with its spinning
+    // workers for the cores), each network evaluation on its worker alone.
     const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), n);
-    std::vector<std::thread> pool;
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    for (std::size_t w = 1; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        try {
-          stepSlots(w, n, workers);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          failure = std::current_exception();
-        }
-      });
-    }
-    try {
-      stepSlots(0, n, workers);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      failure = std::current_exception();
-    }
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    rl::setThreads(threads);
+    rl::parallelWorkers(static_cast<int>(workers),
+                        [&](int w) { stepSlots(static_cast<std::size_t>(w), n, workers); });
     env_steps_ += static_cast<std::int64_t>(n);
     for (auto& s : slots_) {
       if (s->finished) finishEpisode(*s);

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <atomic>
+#include <exception>
 #include <cmath>
 #include <string>
 
@@ -32,6 +33,25 @@ void setThreads(int n) {
 }
 
 int threads() { return threadCount().load(std::memory_order_relaxed); }
+
+void parallelWorkers(int n, const std::function<void(int)>& fn) {
+  if (n < 1) throw ConfigError("parallelWorkers: worker count must be >= 1, got " + std::to_string(n));
+  if (n == 1) {
+    fn(0);
+    return;
+  }
+  std::exception_ptr failure;
+#pragma omp parallel for num_threads(n) schedule(static, 1)
+  for (int w = 0; w < n; ++w) {
+    try {
+      fn(w);
+    } catch (...) {
+#pragma omp critical(drqn_parallel_workers)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
 
 void matmul(const Matrix<float>& a, const Matrix<float>& b, Matrix<float>& c) {
   if (a.cols() != b.rows())

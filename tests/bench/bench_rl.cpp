@@ -47,9 +47,8 @@ void BM_Sgemm2048(benchmark::State& state) {
 }
 BENCHMARK(BM_Sgemm2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_TrainUpdate(benchmark::State& state) {
-  DqnConfig cfg;  // the paper's DRQN, Adam, double-Q, dueling, unroll 3
-  cfg.batch_size = static_cast<int>(state.range(0));
+// Updates of `cfg` on a replay of random frames; GFLOP/s from the layer shapes.
+void runUpdates(benchmark::State& state, DqnConfig cfg) {
   cfg.replay_capacity = 20000;
   cfg.seed = 1;
   auto agent = std::make_unique<DqnAgent>(cfg);
@@ -63,8 +62,31 @@ void BM_TrainUpdate(benchmark::State& state) {
   const double flops = 3 * net.forwardFlops(cfg.batch_size) + net.backwardFlops(cfg.batch_size);
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["GFLOP"] = flops * 1e-9;
+  state.counters["threads"] = threads();
+}
+
+void BM_TrainUpdate(benchmark::State& state) {
+  DqnConfig cfg;  // the paper's DRQN, Adam, double-Q, dueling, unroll 3
+  cfg.batch_size = static_cast<int>(state.range(0));
+  runUpdates(state, cfg);
 }
 BENCHMARK(BM_TrainUpdate)->Arg(64)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// One update of the shipped model's network (data/configs/cpu.yaml: half-width, batch 64,
+// 3-step returns) on state.range(0) threads: the learner's cost per update in drqn-train.
+void BM_TrainUpdateCpu(benchmark::State& state) {
+  DqnConfig cfg;
+  cfg.network.convs = {{16, 8, 4}, {32, 4, 2}, {32, 3, 1}};
+  cfg.network.lstm_hidden = 256;
+  cfg.network.fc = {256, 256};
+  cfg.batch_size = 64;
+  cfg.n_step = 3;
+  const int saved = threads();
+  setThreads(static_cast<int>(state.range(0)));
+  runUpdates(state, cfg);
+  setThreads(saved);
+}
+BENCHMARK(BM_TrainUpdateCpu)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_Act(benchmark::State& state) {
   NetworkConfig cfg = drqnConfig();

@@ -1,6 +1,7 @@
 #include "drqn/nav/trainer.hpp"
 
 #include "drqn/rl/serialize.hpp"
+#include "drqn/sim/vector_env.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,26 @@ TEST(TrainConfig, BadValuesNameTheKey) {
   EXPECT_NE(message("{network: resnet}").find("network"), std::string::npos);
   EXPECT_NE(message("{speed: 3}").find("speed"), std::string::npos);
   EXPECT_NE(message("{env: {max_stepz: 3}}").find("max_stepz"), std::string::npos);
+  EXPECT_NE(message("{train: {office_share: -0.1}}").find("train.office_share"), std::string::npos);
+  EXPECT_NE(message("{train: {coffee_share: 1.5}}").find("train.coffee_share"), std::string::npos);
+  EXPECT_NE(message("{train: {office_share: 0.5, coffee_share: 0.5}}").find("below 1"), std::string::npos);
+  EXPECT_NE(message("{train: {office_share: 0.2}, env: {scenario: {family: office}}}").find("train.office_share"),
+            std::string::npos);
+  EXPECT_EQ(message("{train: {office_share: 0.2, coffee_share: 0.3}}"), "no error");
+}
+
+TEST(TrainConfig, FamilySharesSplitTheTrainingEpisodes) {
+  int office = 0, coffee = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t seed = sim::VectorEnv::episodeSeed(7, i % 8, static_cast<std::uint64_t>(i / 8));
+    const sim::Family f = trainingFamily(seed, 0.2, 0.3);
+    EXPECT_EQ(f, trainingFamily(seed, 0.2, 0.3));
+    office += f == sim::Family::Office, coffee += f == sim::Family::Coffee;
+    EXPECT_EQ(trainingFamily(seed, 0.0, 0.0), sim::Family::Random);
+  }
+  EXPECT_NEAR(office / static_cast<double>(n), 0.2, 0.015);
+  EXPECT_NEAR(coffee / static_cast<double>(n), 0.3, 0.015);
 }
 
 TEST(Trainer, RefusesToOverwriteARun) {
@@ -71,13 +92,19 @@ TEST(Trainer, RefusesToOverwriteARun) {
   EXPECT_THROW(Trainer(c, freshDir("nothing").string(), true), Error);
 }
 
-TEST(Trainer, ResumeGivesTheSameWeightsAsAStraightRun) {
+// Also with office-like and coffee-like episodes mixed in (their running episodes are rebuilt
+// from the seed on resume).
+class TrainerResume : public ::testing::TestWithParam<double> {};
+
+TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
   TrainConfig c = tinyConfig();
+  c.train.office_share = c.train.coffee_share = GetParam();
   c.train.learning_starts = 40;
   c.train.eval_every = 0;
   c.train.total_env_steps = 240;
   std::atomic<bool> stop{false};
-  const fs::path straight = freshDir("straight"), split = freshDir("split");
+  const std::string tag = GetParam() > 0 ? "_mixed" : "";
+  const fs::path straight = freshDir("straight" + tag), split = freshDir("split" + tag);
   {
     Trainer t(c, straight.string(), false);
     t.run(stop, {});
@@ -105,6 +132,7 @@ TEST(Trainer, ResumeGivesTheSameWeightsAsAStraightRun) {
   };
   EXPECT_EQ(withoutWallTime(bytesOf(straight / "log.csv")), withoutWallTime(bytesOf(split / "log.csv")));
 }
+INSTANTIATE_TEST_SUITE_P(Trainer, TrainerResume, ::testing::Values(0.0, 0.3));
 
 TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
   TrainConfig c = tinyConfig();

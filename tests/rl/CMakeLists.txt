@@ -6,6 +6,7 @@ drqn_test(test_rl
     test_agent.cpp
     test_curriculum.cpp
     test_ppo.cpp
+    test_threads.cpp
   DEPS drqn::rl)
 
 # Separate executable: it interposes malloc & co. to count allocations of the action path.

@@ -27,6 +27,11 @@ struct LoopConfig {
   std::int64_t checkpoint_every = 25000;  ///< environment steps between checkpoints (0: never)
   double reward_scale = 1.0;         ///< rewards are multiplied by this before they are stored
   double max_wall_s = 0.0;           ///< stop (with a checkpoint) after this wall time; 0: no limit
+  /// Shares of the training episodes drawn from the office-like and coffee-like generators
+  /// (random family only; the rest are random-family episodes at the curriculum's level, which
+  /// alone count for the curriculum). Their seeds come from the training stream, never 0…199.
+  double office_share = 0.0;
+  double coffee_share = 0.0;
 };
 
 /// Curriculum over the random family's levels: level up when the success rate over the last

@@ -19,6 +19,11 @@
 
 namespace drqn::nav {
 
+/// The scenario family of a training episode: a uniform draw from its seed against
+/// train.office_share and train.coffee_share (Office below the first, Coffee below their sum,
+/// Random above). Deterministic in the seed.
+sim::Family trainingFamily(std::uint64_t episode_seed, double office_share, double coffee_share);
+
 /// One finished training episode (a row of log.csv).
 struct EpisodeLog {
   std::int64_t env_steps = 0;  ///< environment steps when it ended

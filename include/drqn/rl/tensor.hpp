@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -77,6 +78,12 @@ struct Parameter {
 void setThreads(int n);
 /// The number of threads the module's kernels use.
 int threads();
+
+/// Runs fn(0) … fn(n − 1) concurrently on the module's OpenMP thread pool, one call per
+/// thread, and rethrows the first exception after all returned. Kernels called inside run
+/// sequentially. Work done between parallel kernels this way reuses the pool's threads
+/// instead of competing with them for the cores (its idle workers spin for a while).
+void parallelWorkers(int n, const std::function<void(int)>& fn);
 
 /// c = a·b with the module's threads and SIMD kernels (the GEMM every layer uses).
 /// a (m, k), b (k, n); c is resized to (m, n). Throws ShapeError when the inner sizes differ.
