@@ -7,8 +7,8 @@
 # drqn-2d, drqn-r2d2 (each trained with data/configs/<config>.yaml into OUT/<method>), and dwa,
 # greedy (built-in policies, evaluated only).
 #
-# For each trained method: drqn-train into OUT/<method> (resumed until train.total_env_steps
-# is reached, so that the train.max_wall_s cap only splits the run), then
+# For each trained method: drqn-train into OUT/<method> (resumed until the budget is reached,
+# so that the train.max_wall_s cap only splits the run), then
 #   drqn-eval --model OUT/<method>/model.bin --scenario all --json OUT/<method>/scenarios.json
 # with seeds 0..EPISODES-1. Then OUT/comparison.md (Tables 2-4 of the paper beside its numbers,
 # the 2D-input DRQN, R2D2 replay, DWA and the straight-to-goal policy on all three scenarios, the
@@ -24,6 +24,9 @@
 #   --no-train           only evaluate and tabulate what OUT already holds
 #   --dwa-config FILE    DWA parameters (default: DwaConfig's, docs/training.md)
 #   --threads N          worker threads of drqn-train and drqn-eval (default: 2)
+#   --budget N           environment steps of every trained method (default: the steps of
+#                        OUT/drqn's run when it exists, so that every method gets the DRQN's
+#                        budget; else each configuration's train.total_env_steps)
 #   --steps N            tiny budget for trying the pipeline: N environment steps per method
 #                        (also caps learning_starts, the PPO rollout and the held-out
 #                        evaluations); not for results
@@ -36,6 +39,7 @@ build=$root/build
 episodes=200
 threads=2
 steps=
+budget=
 eval_episodes=
 dwa_config=
 train=1
@@ -50,6 +54,7 @@ while [ $# -gt 0 ]; do
     --episodes) episodes=${2:?--episodes needs a number}; shift ;;
     --threads) threads=${2:?--threads needs a number}; shift ;;
     --steps) steps=${2:?--steps needs a number}; shift ;;
+    --budget) budget=${2:?--budget needs a number}; shift ;;
     --eval-episodes) eval_episodes=${2:?--eval-episodes needs a number}; shift ;;
     --dwa-config) dwa_config=${2:?--dwa-config needs a file}; shift ;;
     --use) [[ ${2:-} == *=* ]] || die "--use needs METHOD=MODEL"; use[${2%%=*}]=${2#*=}; shift ;;
@@ -60,7 +65,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-for n in "$episodes" "$threads" ${steps:+"$steps"} ${eval_episodes:+"$eval_episodes"}; do
+for n in "$episodes" "$threads" ${steps:+"$steps"} ${budget:+"$budget"} ${eval_episodes:+"$eval_episodes"}; do
   [[ $n =~ ^[1-9][0-9]*$ ]] || die "'$n' is not a positive integer"
 done
 
@@ -126,12 +131,23 @@ train_method() {
     cfg=$out/logs/$m.tiny.yaml
   fi
   total=$(yaml_value "$cfg" train total_env_steps)
+  if [ -n "$budget" ] && [ -z "$steps" ]; then total=$budget; fi
   before=$(env_steps_of "$dir")
+  if [ "$m" = drqn ] && [ -z "$budget" ] && [ -z "$steps" ]; then
+    # The DRQN without --budget: one run under its own train.max_wall_s (the shipped model's
+    # recipe); its steps become every other method's budget.
+    if [ "$before" -eq 0 ]; then
+      echo "== drqn: drqn-train $(basename "$cfg") -> $dir" >&2
+      "$build/tools/drqn-train" --config "$cfg" --out "$dir" --threads "$threads" \
+        2>> "$out/logs/drqn.train.log" || die "drqn: drqn-train failed (see $out/logs/drqn.train.log)"
+    fi
+    return 0
+  fi
   while [ "$before" -lt "$total" ]; do
     local resume=()
     [ -f "$dir/checkpoint.bin" ] && resume=(--resume)
     echo "== $m: drqn-train $(basename "$cfg") ${resume[*]} ($before/$total steps) -> $dir" >&2
-    "$build/tools/drqn-train" --config "$cfg" --out "$dir" --threads "$threads" "${resume[@]}" \
+    "$build/tools/drqn-train" --config "$cfg" --out "$dir" --threads "$threads" --total-steps "$total" "${resume[@]}" \
       2>> "$out/logs/$m.train.log" || die "$m: drqn-train failed (see $out/logs/$m.train.log)"
     after=$(env_steps_of "$dir")
     [ "$after" -gt "$before" ] || die "$m: no progress at $after steps (see $out/logs/$m.train.log)"
@@ -157,6 +173,10 @@ evaluate_method() {
 }
 
 for m in "${methods[@]}"; do
+  if [ -z "$budget" ] && [ -z "$steps" ] && [ "$m" != drqn ] && [ "$(env_steps_of "$out/drqn")" -gt 0 ]; then
+    budget=$(env_steps_of "$out/drqn")
+    echo "== budget: $budget environment steps per method (the DRQN run in $out/drqn)" >&2
+  fi
   if [ $train = 1 ] && [ -n "$(config_of "$m")" ] && [ -z "${use[$m]:-}" ]; then train_method "$m"; fi
   evaluate_method "$m"
 done

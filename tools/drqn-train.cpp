@@ -36,11 +36,17 @@ int main(int argc, char** argv) {
   bool resume = false, no_curriculum = false, quiet = false;
   std::uint64_t seed = 0;
   int threads = 0;
+  std::int64_t total_steps = 0;
+  double max_wall_s = -1;
   app.add_option("--config", config_path, "training configuration (data/configs/*.yaml)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_flag("--resume", resume, "continue the run in --out from its last checkpoint");
   auto* seed_opt = app.add_option("--seed", seed, "override the configuration's seed");
   app.add_option("--threads", threads, "override train.threads")->check(CLI::PositiveNumber);
+  app.add_option("--total-steps", total_steps, "override train.total_env_steps (a budget in environment steps)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-wall-s", max_wall_s, "override train.max_wall_s (seconds of this invocation; 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--no-curriculum", no_curriculum, "train on the final level from the start (ablation)");
   app.add_flag("--quiet", quiet, "no progress output");
   try {
@@ -52,6 +58,8 @@ int main(int argc, char** argv) {
     nav::TrainConfig config = nav::TrainConfig::load(config_path);
     if (*seed_opt) config.seed = config.agent.seed = seed;
     if (threads > 0) config.train.threads = threads;
+    if (total_steps > 0) config.train.total_env_steps = total_steps;
+    if (max_wall_s >= 0) config.train.max_wall_s = max_wall_s;
     if (no_curriculum) {
       config.curriculum.enabled = false;
       config.env.scenario.level = config.env.scenario.random.finalLevel();

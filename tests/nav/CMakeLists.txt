@@ -14,4 +14,10 @@ if(TARGET drqn-train AND TARGET drqn-eval AND TARGET drqn-plot)
   add_test(NAME compare_script
            COMMAND bash -c "rm -rf '${compare_dir}' && bash '${PROJECT_SOURCE_DIR}/tools/compare.sh' --out '${compare_dir}' --build '${PROJECT_BINARY_DIR}' --steps 64 --eval-episodes 1 --episodes 1 dqn3 ppo3 drqn-2d dwa && grep -q '2D-input DRQN' '${compare_dir}/comparison.md' && test -s '${compare_dir}/fig4_methods.png'")
   set_tests_properties(compare_script PROPERTIES LABELS slow TIMEOUT 900)
+  # Without --budget every method gets the steps of the DRQN run in OUT/drqn (here a stand-in
+  # state file of 48 steps), whatever its configuration's total_env_steps.
+  set(budget_dir ${PROJECT_BINARY_DIR}/test-compare-budget)
+  add_test(NAME compare_budget
+           COMMAND bash -c "rm -rf '${budget_dir}' && mkdir -p '${budget_dir}/drqn' && echo 'env_steps: 48' > '${budget_dir}/drqn/trainer_state.yaml' && bash '${PROJECT_SOURCE_DIR}/tools/compare.sh' --out '${budget_dir}' --build '${PROJECT_BINARY_DIR}' --episodes 1 drqn-no-lstm 2> '${budget_dir}.log' && grep -q 'budget: 48 ' '${budget_dir}.log' && grep -qx 'env_steps: 48' '${budget_dir}/drqn-no-lstm/trainer_state.yaml' && test -s '${budget_dir}/drqn-no-lstm/scenarios.json'")
+  set_tests_properties(compare_budget PROPERTIES LABELS slow TIMEOUT 900)
 endif()
