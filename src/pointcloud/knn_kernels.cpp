@@ -171,6 +171,93 @@ __attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std:
   }
 }
 
+std::size_t distancesAtMostScalar(const float* cx, const float* cy, const float* cz,
+                                  std::size_t m, float px, float py, float pz, float t,
+                                  float* out) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const float dx = px - cx[i], dy = py - cy[i], dz = pz - cz[i];
+    float r = dx * dx;
+    r += dy * dy;
+    r += dz * dz;
+    out[kept] = r;
+    kept += r <= t;
+  }
+  return kept;
+}
+
+// Distances, comparison and compaction in registers; each block's kept lanes are written with
+// a masked store of the compressed vector (a compressing store to memory is much slower).
+__attribute__((target("avx512f"))) std::size_t distancesAtMost512(
+    const float* cx, const float* cy, const float* cz, std::size_t m, float px, float py,
+    float pz, float t, float* out) {
+  const __m512 qx = _mm512_set1_ps(px), qy = _mm512_set1_ps(py), qz = _mm512_set1_ps(pz);
+  const __m512 vt = _mm512_set1_ps(t);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < m; i += 16) {
+    const __mmask16 lanes =
+        m - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (m - i)) - 1u);
+    const __m512 dx = _mm512_sub_ps(qx, _mm512_maskz_loadu_ps(lanes, cx + i));
+    const __m512 dy = _mm512_sub_ps(qy, _mm512_maskz_loadu_ps(lanes, cy + i));
+    const __m512 dz = _mm512_sub_ps(qz, _mm512_maskz_loadu_ps(lanes, cz + i));
+    __m512 r = _mm512_mul_ps(dx, dx);
+    r = _mm512_add_ps(r, _mm512_mul_ps(dy, dy));
+    r = _mm512_add_ps(r, _mm512_mul_ps(dz, dz));
+    const __mmask16 keep = _mm512_mask_cmp_ps_mask(lanes, r, vt, _CMP_LE_OQ);
+    const unsigned c = static_cast<unsigned>(__builtin_popcount(keep));
+    _mm512_mask_storeu_ps(out + kept, static_cast<__mmask16>((1u << c) - 1u),
+                          _mm512_maskz_compress_ps(keep, r));
+    kept += c;
+  }
+  return kept;
+}
+
+// Splits v[0, n) into the values <= lo (to a) and those in (lo, hi] (to b), in order.
+void splitScalar(const float* v, std::size_t n, float lo, float hi, float* a, std::size_t* na,
+                 float* b, std::size_t* nb) {
+  std::size_t ca = 0, cb = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    a[ca] = v[i];
+    b[cb] = v[i];
+    ca += v[i] <= lo;
+    cb += v[i] > lo && v[i] <= hi;
+  }
+  *na = ca, *nb = cb;
+}
+
+__attribute__((target("avx512f"))) void split512(const float* v, std::size_t n, float lo,
+                                                 float hi, float* a, std::size_t* na, float* b,
+                                                 std::size_t* nb) {
+  const __m512 vlo = _mm512_set1_ps(lo), vhi = _mm512_set1_ps(hi);
+  std::size_t ca = 0, cb = 0;
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 lanes =
+        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (n - i)) - 1u);
+    const __m512 x = _mm512_maskz_loadu_ps(lanes, v + i);
+    const __mmask16 in_a = _mm512_mask_cmp_ps_mask(lanes, x, vlo, _CMP_LE_OQ);
+    const __mmask16 in_b = _mm512_mask_cmp_ps_mask(lanes & ~in_a, x, vhi, _CMP_LE_OQ);
+    const unsigned pa = static_cast<unsigned>(__builtin_popcount(in_a));
+    const unsigned pb = static_cast<unsigned>(__builtin_popcount(in_b));
+    _mm512_mask_storeu_ps(a + ca, static_cast<__mmask16>((1u << pa) - 1u), _mm512_maskz_compress_ps(in_a, x));
+    _mm512_mask_storeu_ps(b + cb, static_cast<__mmask16>((1u << pb) - 1u), _mm512_maskz_compress_ps(in_b, x));
+    ca += pa, cb += pb;
+  }
+  *na = ca, *nb = cb;
+}
+
+// Sum of sqrt over all of v[0, n), in double lanes.
+__attribute__((target("avx512f"))) double sumSqrtAll512(const float* v, std::size_t n) {
+  __m512d acc = _mm512_setzero_pd();
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 lanes =
+        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (n - i)) - 1u);
+    acc = addSqrt512(acc, _mm512_maskz_loadu_ps(lanes, v + i));  // padding: sqrt(0)
+  }
+  alignas(64) double lane[8];
+  _mm512_store_pd(lane, acc);
+  return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+}
+
 bool kAvx512 = __builtin_cpu_supports("avx512f");
 
 }  // namespace
@@ -198,6 +285,62 @@ void countAtMostMany(const float* d2, std::size_t m, const float* t, std::size_t
 
 double sumSqrtSmallest(const float* v, std::size_t n, std::size_t k, float* kth) {
   return kAvx512 ? sumSqrtSmallest512(v, n, k, kth) : sumSqrtSmallestScalar(v, n, k, kth);
+}
+
+std::size_t distancesAtMost(const float* cx, const float* cy, const float* cz, std::size_t m,
+                            float px, float py, float pz, float t, float* out) {
+  return kAvx512 ? distancesAtMost512(cx, cy, cz, m, px, py, pz, t, out)
+                 : distancesAtMostScalar(cx, cy, cz, m, px, py, pz, t, out);
+}
+
+double sumSqrtSmallestBracketed(const float* v, std::size_t n, std::size_t k, float lo, float hi,
+                                float* scratch, float* kth) {
+  float* a = scratch;      // values <= lo of the current pass: all among the k smallest
+  float* b = scratch + n;  // values in (lo, hi]: the k-th smallest is one of them
+  const float* src = v;
+  std::size_t m = n, need = k;
+  double sum = 0.0;
+  for (int pass = 0;; ++pass) {
+    std::size_t na = 0, nb = 0;
+    if (kAvx512) {
+      split512(src, m, lo, hi, a, &na, b, &nb);  // in place from the second pass on
+      sum += sumSqrtAll512(a, na);
+    } else {
+      splitScalar(src, m, lo, hi, a, &na, b, &nb);
+      for (std::size_t i = 0; i < na; ++i) sum += std::sqrt(static_cast<double>(a[i]));
+    }
+    need -= na;
+    if (need == nb) {
+      float top = b[0];
+      for (std::size_t i = 0; i < nb; ++i) sum += std::sqrt(static_cast<double>(b[i])), top = std::max(top, b[i]);
+      *kth = top;
+      return sum;
+    }
+    if (nb <= 32) {
+      for (std::size_t i = 1; i < nb; ++i) {  // insertion sort: the bracket holds few values
+        const float x = b[i];
+        std::size_t j = i;
+        for (; j > 0 && b[j - 1] > x; --j) b[j] = b[j - 1];
+        b[j] = x;
+      }
+      for (std::size_t i = 0; i < need; ++i) sum += std::sqrt(static_cast<double>(b[i]));
+      *kth = b[need - 1];
+      return sum;
+    }
+    if (pass == 3) return sum + sumSqrtSmallest(b, nb, need, kth);  // e.g. many ties
+    // Narrow the bracket: eight even steps across (lo, hi], counted in one pass over b.
+    const float from = std::max(lo, 0.f), step = (hi - from) * 0.125f;
+    float rungs[8];
+    for (int r = 0; r < 7; ++r) rungs[r] = from + step * static_cast<float>(r + 1);
+    rungs[7] = hi;
+    std::size_t counts[8];
+    countAtMostMany(b, nb, rungs, counts);
+    int r = 0;
+    while (r < 7 && counts[r] < need) ++r;
+    if (r > 0) lo = rungs[r - 1];
+    hi = rungs[r];
+    src = b, m = nb;
+  }
 }
 
 bool usingAvx512() { return kAvx512; }

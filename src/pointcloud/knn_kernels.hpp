@@ -12,6 +12,11 @@ namespace drqn::pointcloud::detail {
 void squaredDistances(const float* cx, const float* cy, const float* cz, std::size_t m, float px,
                       float py, float pz, float* d2);
 
+/// The squared distances (rounded as squaredDistances) of (px, py, pz) to the candidates
+/// [0, m) that are <= t, written to out in candidate order; returns how many. out: room for m.
+std::size_t distancesAtMost(const float* cx, const float* cy, const float* cz, std::size_t m,
+                            float px, float py, float pz, float t, float* out);
+
 /// Copies the values of d2[0, m) that are <= t to out (in order); returns how many.
 std::size_t keepBelow(const float* d2, std::size_t m, float t, float* out);
 
@@ -21,6 +26,12 @@ void countAtMostMany(const float* d2, std::size_t m, const float* t, std::size_t
 /// Sum of sqrt(v) over the k smallest of v[0, n) (k <= n; ties at the k-th value counted k
 /// times in all), in double; `kth` receives the k-th smallest value.
 double sumSqrtSmallest(const float* v, std::size_t n, std::size_t k, float* kth);
+
+/// sumSqrtSmallest given a bracket of the k-th smallest: fewer than k values of v[0, n) are
+/// <= lo and at least k are <= hi (lo < hi; lo < 0 when there is no lower bound). Only the
+/// values in (lo, hi] are selected among. scratch: room for 2n floats.
+double sumSqrtSmallestBracketed(const float* v, std::size_t n, std::size_t k, float lo, float hi,
+                                float* scratch, float* kth);
 
 /// True when the AVX-512 variants are in use on this CPU.
 bool usingAvx512();

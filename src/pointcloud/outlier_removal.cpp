@@ -81,35 +81,36 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
   if (m < want_all && !whole) return false;
   const std::size_t want = std::min(want_all, m);
   const float px = qx_[q], py = qy_[q], pz = qz_[q];
-  w.d2.resize(m);
   w.small.resize(m + 16);
-  detail::squaredDistances(w.cx.data(), w.cy.data(), w.cz.data(), m, px, py, pz, w.d2.data());
   // A squared-distance threshold keeping at least k + 1 candidates and few more: the
   // candidates within 1.8x the last query's k-th distance (neighbouring queries have similar
-  // radii; grown when too few), then the smallest step of a ladder below that which still
-  // keeps enough, counted in one pass over them and compacted in place.
+  // radii; grown when too few), computed and compacted in one pass. A ladder of seven lower
+  // thresholds, counted in one pass over those, then brackets the (k + 1)-th smallest.
   static constexpr float kLadder[8] = {0.85f, 0.92f, 1.0f, 1.06f, 1.13f, 1.25f, 1.45f, 1.8f};
   const float base = w.guess > 0.f ? w.guess : cell_ * cell_;
   float t = base * kLadder[7];
-  std::size_t kept = detail::keepBelow(w.d2.data(), m, t, w.small.data());
+  const float* cx = w.cx.data();
+  const float* cy = w.cy.data();
+  const float* cz = w.cz.data();
+  std::size_t kept = detail::distancesAtMost(cx, cy, cz, m, px, py, pz, t, w.small.data());
   while (kept < want && kept < m) {
     const float grow = kept == 0 ? 4.0f : static_cast<float>(want + 4) / static_cast<float>(kept);
     t *= std::min(4.0f, std::max(1.3f, grow));
-    kept = detail::keepBelow(w.d2.data(), m, t, w.small.data());
+    kept = detail::distancesAtMost(cx, cy, cz, m, px, py, pz, t, w.small.data());
   }
-  if (kept > want + 16) {
-    float ladder[8];
-    const float scale = t / kLadder[7];
-    for (int j = 0; j < 7; ++j) ladder[j] = scale * kLadder[j];
-    ladder[7] = t;
-    std::size_t counts[8];
-    detail::countAtMostMany(w.small.data(), kept, ladder, counts);
-    int j = 0;
-    while (counts[j] < want) ++j;  // counts[7] == kept >= want
-    if (j < 7) kept = detail::keepBelow(w.small.data(), kept, ladder[j], w.small.data());
-  }
+  float ladder[8];
+  const float scale = t / kLadder[7];
+  for (int j = 0; j < 7; ++j) ladder[j] = scale * kLadder[j];
+  ladder[7] = t;
+  std::size_t counts[8];
+  detail::countAtMostMany(w.small.data(), kept, ladder, counts);
+  int j = 0;
+  while (j < 7 && counts[j] < want) ++j;  // counts[7] == kept >= want
+  const float lo = j > 0 ? ladder[j - 1] : -1.0f;
+  w.d2.resize(2 * kept);
   float kth = 0.f;
-  const double sum = detail::sumSqrtSmallest(w.small.data(), kept, want, &kth);
+  const double sum = detail::sumSqrtSmallestBracketed(w.small.data(), kept, want, lo, ladder[j],
+                                                      w.d2.data(), &kth);
   if (!whole) {
     // Points outside the block are at least r cells plus the gap to the home cell's faces away.
     const float fx = px - (min_x_ + ci * cell_), fy = py - (min_y_ + cj * cell_),

@@ -96,12 +96,49 @@ TEST(StatisticalOutlierRemoval, KernelsMatchBruteForce) {
       for (float x : v) if (x <= t) want.push_back(x);
       ASSERT_EQ(kept, want.size());
       ASSERT_TRUE(std::equal(want.begin(), want.end(), out.begin()));
+      // The same selection given a bracket (lo, hi] of the k-th smallest.
+      const auto count_at_most = [&](float x) {
+        return static_cast<std::size_t>(std::upper_bound(sorted.begin(), sorted.end(), x) - sorted.begin());
+      };
+      float lo = gen() % 3 == 0 ? -1.f : sorted[gen() % k];
+      if (count_at_most(lo) >= k) lo = -1.f;
+      const float hi = sorted[k - 1 + gen() % (n - k + 1)];
+      std::vector<float> scratch(2 * n);
+      float kth_b = -1.f;
+      const double sum_b = detail::sumSqrtSmallestBracketed(v.data(), n, k, lo, hi, scratch.data(), &kth_b);
+      ASSERT_EQ(kth_b, sorted[k - 1]) << "n " << n << " k " << k << " lo " << lo << " hi " << hi;
+      ASSERT_NEAR(sum_b, expect, 1e-12 * std::max(1.0, expect)) << "n " << n << " k " << k;
       float ladder[8];
       std::size_t counts[8];
       for (int j = 0; j < 8; ++j) ladder[j] = sorted[gen() % n];
       detail::countAtMostMany(v.data(), n, ladder, counts);
       for (int j = 0; j < 8; ++j)
         ASSERT_EQ(counts[j], static_cast<std::size_t>(std::upper_bound(sorted.begin(), sorted.end(), ladder[j]) - sorted.begin()));
+    }
+  }
+  detail::setVectorKernels(true);
+}
+
+// The fused distance-and-threshold kernel against squaredDistances and a filter, both paths.
+TEST(StatisticalOutlierRemoval, DistancesAtMostMatchesTheUnfusedKernels) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<float> u(-2.f, 2.f);
+  for (bool vector : {true, false}) {
+    detail::setVectorKernels(vector);
+    SCOPED_TRACE(vector ? "vector kernels" : "scalar kernels");
+    for (int trial = 0; trial < 300; ++trial) {
+      const std::size_t m = gen() % 300;
+      std::vector<float> cx(m), cy(m), cz(m), d2(m), out(m);
+      for (std::size_t i = 0; i < m; ++i) cx[i] = u(gen), cy[i] = u(gen), cz[i] = u(gen);
+      if (m > 0 && trial % 5 == 0) cx[m / 2] = cx[0], cy[m / 2] = cy[0], cz[m / 2] = cz[0];  // a tie
+      const float px = u(gen), py = u(gen), pz = u(gen);
+      detail::squaredDistances(cx.data(), cy.data(), cz.data(), m, px, py, pz, d2.data());
+      const float t = m > 0 && trial % 4 != 0 ? d2[gen() % m] : u(gen) + 2.f;
+      const std::size_t kept = detail::distancesAtMost(cx.data(), cy.data(), cz.data(), m, px, py, pz, t, out.data());
+      std::vector<float> want;
+      for (float x : d2) if (x <= t) want.push_back(x);
+      ASSERT_EQ(kept, want.size()) << "m " << m;
+      for (std::size_t i = 0; i < kept; ++i) ASSERT_EQ(out[i], want[i]) << "m " << m << " i " << i;
     }
   }
   detail::setVectorKernels(true);
