@@ -11,6 +11,72 @@
 namespace drqn::pointcloud {
 namespace {
 
+// A run of candidates contiguous in memory: one (y, z) row of grid cells, or a gathered block.
+struct Span {
+  const float* x;
+  const float* y;
+  const float* z;
+  std::size_t n;
+};
+
+// The non-empty (y, z) rows of the cells [lo, hi] (inclusive, per axis) of a grid whose points
+// are sorted by cell, x fastest, as spans of the sorted arrays; returns their point count.
+std::size_t boxRows(const std::vector<std::uint32_t>& cell_start, const std::vector<float>& xs,
+                    const std::vector<float>& ys, const std::vector<float>& zs, int nx, int ny,
+                    const int lo[3], const int hi[3], std::vector<Span>& rows) {
+  rows.clear();
+  std::size_t total = 0;
+  const std::size_t stride_z = static_cast<std::size_t>(nx) * ny;
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      const std::size_t row = static_cast<std::size_t>(z) * stride_z + static_cast<std::size_t>(y) * nx;
+      const std::uint32_t b = cell_start[row + lo[0]], e = cell_start[row + hi[0] + 1];
+      if (b == e) continue;
+      rows.push_back({xs.data() + b, ys.data() + b, zs.data() + b, e - b});
+      total += e - b;
+    }
+  }
+  return total;
+}
+
+// Sum of sqrt of the `want` smallest squared distances from (px, py, pz) to the m >= want
+// candidates of the spans, in double; `kth` receives the want-th smallest. t: the first
+// threshold tried, grown until at least `want` candidates are within it. small, scratch: work
+// buffers.
+double nearestSqrtSum(const Span* spans, std::size_t count, std::size_t m, float px, float py,
+                      float pz, std::size_t want, float t, std::vector<float>& small,
+                      std::vector<float>& scratch, float* kth) {
+  small.resize(m);
+  if (!(t > 0.f)) t = std::numeric_limits<float>::min();
+  const auto within = [&](float limit) {
+    std::size_t kept = 0;
+    for (std::size_t s = 0; s < count; ++s) {
+      kept += detail::distancesAtMost(spans[s].x, spans[s].y, spans[s].z, spans[s].n, px, py, pz,
+                                      limit, small.data() + kept);
+    }
+    return kept;
+  };
+  std::size_t kept = within(t);
+  while (kept < want) {
+    const float grow = kept == 0 ? 4.0f : static_cast<float>(want + 4) / static_cast<float>(kept);
+    t *= std::min(4.0f, std::max(1.3f, grow));
+    kept = within(t);
+  }
+  // Seven lower thresholds, counted in one pass over the kept candidates, bracket the
+  // want-th smallest.
+  static constexpr float kLadder[8] = {0.47f, 0.51f, 0.556f, 0.59f, 0.63f, 0.70f, 0.81f, 1.0f};
+  float ladder[8];
+  for (int j = 0; j < 7; ++j) ladder[j] = t * kLadder[j];
+  ladder[7] = t;
+  std::size_t counts[8];
+  detail::countAtMostMany(small.data(), kept, ladder, counts);
+  int j = 0;
+  while (j < 7 && counts[j] < want) ++j;  // counts[7] == kept >= want
+  scratch.resize(2 * kept);
+  return detail::sumSqrtSmallestBracketed(small.data(), kept, want, j > 0 ? ladder[j - 1] : -1.0f,
+                                          ladder[j], scratch.data(), kth);
+}
+
 }  // namespace
 
 StatisticalOutlierRemoval::StatisticalOutlierRemoval(int k, double std_mul)
@@ -57,18 +123,17 @@ void StatisticalOutlierRemoval::buildGrid(double cell) {
 }
 
 void StatisticalOutlierRemoval::gather(int ci, int cj, int ck, int r, Scratch& w) const {
-  w.cx.clear(), w.cy.clear(), w.cz.clear();
-  const std::size_t stride_z = static_cast<std::size_t>(nx_) * ny_;
-  const int x0 = std::max(ci - r, 0), x1 = std::min(ci + r, nx_ - 1);
-  for (int z = std::max(ck - r, 0); z <= std::min(ck + r, nz_ - 1); ++z) {
-    for (int y = std::max(cj - r, 0); y <= std::min(cj + r, ny_ - 1); ++y) {
-      // Cells along x are contiguous in the sorted arrays.
-      const std::size_t row = static_cast<std::size_t>(z) * stride_z + static_cast<std::size_t>(y) * nx_;
-      const std::uint32_t b = cell_start_[row + x0], e = cell_start_[row + x1 + 1];
-      w.cx.insert(w.cx.end(), xs_.begin() + b, xs_.begin() + e);
-      w.cy.insert(w.cy.end(), ys_.begin() + b, ys_.begin() + e);
-      w.cz.insert(w.cz.end(), zs_.begin() + b, zs_.begin() + e);
-    }
+  const int lo[3] = {std::max(ci - r, 0), std::max(cj - r, 0), std::max(ck - r, 0)};
+  const int hi[3] = {std::min(ci + r, nx_ - 1), std::min(cj + r, ny_ - 1), std::min(ck + r, nz_ - 1)};
+  thread_local std::vector<Span> rows;
+  const std::size_t m = boxRows(cell_start_, xs_, ys_, zs_, nx_, ny_, lo, hi, rows);
+  w.cx.resize(m), w.cy.resize(m), w.cz.resize(m);
+  std::size_t at = 0;
+  for (const Span& row : rows) {
+    std::copy(row.x, row.x + row.n, w.cx.begin() + at);
+    std::copy(row.y, row.y + row.n, w.cy.begin() + at);
+    std::copy(row.z, row.z + row.n, w.cz.begin() + at);
+    at += row.n;
   }
 }
 
@@ -81,48 +146,24 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
   if (m < want_all && !whole) return false;
   const std::size_t want = std::min(want_all, m);
   const float px = qx_[q], py = qy_[q], pz = qz_[q];
-  w.small.resize(m + 16);
-  // A squared-distance threshold keeping at least k + 1 candidates and few more: the
-  // candidates within 1.8x the last query's k-th distance (neighbouring queries have similar
-  // radii; grown when too few), computed and compacted in one pass. A ladder of seven lower
-  // thresholds, counted in one pass over those, then brackets the (k + 1)-th smallest.
-  static constexpr float kLadder[8] = {0.85f, 0.92f, 1.0f, 1.06f, 1.13f, 1.25f, 1.45f, 1.8f};
-  const float base = w.guess > 0.f ? w.guess : cell_ * cell_;
-  float t = base * kLadder[7];
-  const float* cx = w.cx.data();
-  const float* cy = w.cy.data();
-  const float* cz = w.cz.data();
-  std::size_t kept = detail::distancesAtMost(cx, cy, cz, m, px, py, pz, t, w.small.data());
-  while (kept < want && kept < m) {
-    const float grow = kept == 0 ? 4.0f : static_cast<float>(want + 4) / static_cast<float>(kept);
-    t *= std::min(4.0f, std::max(1.3f, grow));
-    kept = detail::distancesAtMost(cx, cy, cz, m, px, py, pz, t, w.small.data());
-  }
-  float ladder[8];
-  const float scale = t / kLadder[7];
-  for (int j = 0; j < 7; ++j) ladder[j] = scale * kLadder[j];
-  ladder[7] = t;
-  std::size_t counts[8];
-  detail::countAtMostMany(w.small.data(), kept, ladder, counts);
-  int j = 0;
-  while (j < 7 && counts[j] < want) ++j;  // counts[7] == kept >= want
-  const float lo = j > 0 ? ladder[j - 1] : -1.0f;
-  w.d2.resize(2 * kept);
+  // The first threshold: 1.8x the last query's k-th squared distance (neighbouring queries
+  // have similar radii), which keeps at least k + 1 candidates and few more.
+  const float t = 1.8f * (w.guess > 0.f ? w.guess : cell_ * cell_);
   float kth = 0.f;
-  const double sum = detail::sumSqrtSmallestBracketed(w.small.data(), kept, want, lo, ladder[j],
-                                                      w.d2.data(), &kth);
+  const Span block{w.cx.data(), w.cy.data(), w.cz.data(), m};
+  const double sum = nearestSqrtSum(&block, 1, m, px, py, pz, want, t, w.small, w.d2, &kth);
+  w.guess = kth;
   if (!whole) {
     // Points outside the block are at least r cells plus the gap to the home cell's faces away.
     const float fx = px - (min_x_ + ci * cell_), fy = py - (min_y_ + cj * cell_),
                 fz = pz - (min_z_ + ck * cell_);
     const float home = std::max(0.f, std::min({fx, cell_ - fx, fy, cell_ - fy, fz, cell_ - fz}));
     const float reach = (r * cell_ + home) * (1.0f - 1e-4f);
-    if (kth > reach * reach) return false;
+    if (kth > reach * reach) return false;  // w.guess: the block's bound on the k-th distance
   }
   // PCL sums sqrt of the k + 1 nearest squared distances except the first (the query, 0),
   // in double; with fewer points it sums what exists and still divides by k.
   mean_dist_[q] = static_cast<float>(sum / k_);
-  w.guess = kth;
   return true;
 }
 
@@ -131,6 +172,39 @@ void StatisticalOutlierRemoval::meanGrowing(std::size_t q, int r0, Scratch& w) {
   const int ci = static_cast<int>(cell % nx_);
   const int cj = static_cast<int>((cell / nx_) % ny_);
   const int ck = static_cast<int>(cell / (static_cast<std::uint32_t>(nx_) * ny_));
+  const std::size_t want = static_cast<std::size_t>(k_) + 1;
+  if (w.guess > 0.f && r0 > kBlockRadius) {
+    // After a block search whose k-th distance d was not proven: the k nearest lie within d,
+    // so the cells meeting the cube of half-width d around the query hold them. One search
+    // over those, proven when no cell outside the cube is nearer than its k-th distance.
+    const float p[3] = {qx_[q], qy_[q], qz_[q]};
+    const float lo_c[3] = {min_x_, min_y_, min_z_};
+    const int n[3] = {nx_, ny_, nz_};
+    const float d = std::sqrt(w.guess) * (1.0f + 1e-4f);
+    const float inv = 1.0f / cell_;
+    int lo[3], hi[3];
+    float reach = std::numeric_limits<float>::max();
+    for (int a = 0; a < 3; ++a) {
+      const float top = static_cast<float>(n[a] - 1);
+      lo[a] = static_cast<int>(std::min(top, std::max(0.f, std::floor((p[a] - d - lo_c[a]) * inv))));
+      hi[a] = static_cast<int>(std::min(top, std::max(0.f, std::floor((p[a] + d - lo_c[a]) * inv))));
+      if (lo[a] > 0) reach = std::min(reach, p[a] - (lo_c[a] + lo[a] * cell_));
+      if (hi[a] < n[a] - 1) reach = std::min(reach, lo_c[a] + (hi[a] + 1) * cell_ - p[a]);
+    }
+    thread_local std::vector<Span> rows;  // searched in place: no copy for one query
+    const std::size_t m = boxRows(cell_start_, xs_, ys_, zs_, nx_, ny_, lo, hi, rows);
+    if (m >= want) {
+      float kth = 0.f;
+      const double sum = nearestSqrtSum(rows.data(), rows.size(), m, p[0], p[1], p[2], want,
+                                        w.guess, w.small, w.d2, &kth);
+      reach = std::max(0.f, reach) * (1.0f - 1e-4f);
+      if (kth <= reach * reach || reach == std::numeric_limits<float>::max()) {
+        mean_dist_[q] = static_cast<float>(sum / k_);
+        w.guess = kth;
+        return;
+      }
+    }
+  }
   for (int r = r0;; r = r * 2) {
     gather(ci, cj, ck, r, w);
     if (meanFromBlock(q, ci, cj, ck, r, w)) return;
@@ -140,6 +214,7 @@ void StatisticalOutlierRemoval::meanGrowing(std::size_t q, int r0, Scratch& w) {
 void StatisticalOutlierRemoval::blockMeans(std::size_t cell_begin, std::size_t cell_end) {
   Scratch w, wide;
   const std::size_t stride_z = static_cast<std::size_t>(nx_) * ny_;
+  const std::size_t want = static_cast<std::size_t>(k_) + 1;
   for (std::size_t cell = cell_begin; cell < cell_end; ++cell) {
     const std::uint32_t qb = cell_start_[cell], qe = cell_start_[cell + 1];
     if (qb == qe) continue;
@@ -150,7 +225,8 @@ void StatisticalOutlierRemoval::blockMeans(std::size_t cell_begin, std::size_t c
     for (std::uint32_t s = qb; s < qe; ++s) {
       const std::uint32_t q = sorted_source_[s];
       if (!meanFromBlock(q, ci, cj, ck, kBlockRadius, w)) {
-        wide.guess = w.guess;
+        // With at least k + 1 candidates the failed search left its k-th distance, a bound.
+        wide.guess = w.cx.size() >= want ? w.guess : 0.f;
         meanGrowing(q, 2 * kBlockRadius, wide);
         w.guess = wide.guess;
       }
