@@ -154,20 +154,27 @@ void countAtMostManyScalar(const float* d2, std::size_t m, const float* t, std::
     for (int j = 0; j < 8; ++j) counts[j] += d2[i] <= t[j];
 }
 
+// One 32-bit counter per lane and threshold (no mask-to-integer moves in the loop), summed
+// across the lanes at the end.
 __attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std::size_t m,
                                                            const float* t, std::size_t* counts) {
   __m512 vt[8];
-  for (int j = 0; j < 8; ++j) vt[j] = _mm512_set1_ps(t[j]), counts[j] = 0;
-  std::size_t i = 0;
-  for (; i + 16 <= m; i += 16) {
-    const __m512 v = _mm512_loadu_ps(d2 + i);
+  __m512i acc[8];
+  const __m512i one = _mm512_set1_epi32(1);
+  for (int j = 0; j < 8; ++j) vt[j] = _mm512_set1_ps(t[j]), acc[j] = _mm512_setzero_si512();
+  for (std::size_t i = 0; i < m; i += 16) {
+    const __mmask16 lanes =
+        m - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (m - i)) - 1u);
+    const __m512 v = _mm512_maskz_loadu_ps(lanes, d2 + i);
     for (int j = 0; j < 8; ++j)
-      counts[j] += static_cast<std::size_t>(__builtin_popcount(_mm512_cmp_ps_mask(v, vt[j], _CMP_LE_OQ)));
+      acc[j] = _mm512_mask_add_epi32(acc[j], _mm512_mask_cmp_ps_mask(lanes, v, vt[j], _CMP_LE_OQ), acc[j], one);
   }
-  if (i < m) {
-    std::size_t tail[8];
-    countAtMostManyScalar(d2 + i, m - i, t, tail);
-    for (int j = 0; j < 8; ++j) counts[j] += tail[j];
+  alignas(64) std::int32_t lane[16];
+  for (int j = 0; j < 8; ++j) {
+    _mm512_store_si512(lane, acc[j]);
+    std::int32_t c = 0;
+    for (int l = 0; l < 16; ++l) c += lane[l];
+    counts[j] = static_cast<std::size_t>(c);
   }
 }
 
@@ -186,8 +193,8 @@ std::size_t distancesAtMostScalar(const float* cx, const float* cy, const float*
   return kept;
 }
 
-// Distances, comparison and compaction in registers; each block's kept lanes are written with
-// a masked store of the compressed vector (a compressing store to memory is much slower).
+// Distances, comparison and compaction in registers; each block's compressed vector is stored
+// whole at the end of the kept values (a compressing store to memory is much slower).
 __attribute__((target("avx512f"))) std::size_t distancesAtMost512(
     const float* cx, const float* cy, const float* cz, std::size_t m, float px, float py,
     float pz, float t, float* out) {
@@ -204,10 +211,8 @@ __attribute__((target("avx512f"))) std::size_t distancesAtMost512(
     r = _mm512_add_ps(r, _mm512_mul_ps(dy, dy));
     r = _mm512_add_ps(r, _mm512_mul_ps(dz, dz));
     const __mmask16 keep = _mm512_mask_cmp_ps_mask(lanes, r, vt, _CMP_LE_OQ);
-    const unsigned c = static_cast<unsigned>(__builtin_popcount(keep));
-    _mm512_mask_storeu_ps(out + kept, static_cast<__mmask16>((1u << c) - 1u),
-                          _mm512_maskz_compress_ps(keep, r));
-    kept += c;
+    _mm512_storeu_ps(out + kept, _mm512_maskz_compress_ps(keep, r));
+    kept += static_cast<std::size_t>(__builtin_popcount(keep));
   }
   return kept;
 }

@@ -13,7 +13,8 @@ void squaredDistances(const float* cx, const float* cy, const float* cz, std::si
                       float py, float pz, float* d2);
 
 /// The squared distances (rounded as squaredDistances) of (px, py, pz) to the candidates
-/// [0, m) that are <= t, written to out in candidate order; returns how many. out: room for m.
+/// [0, m) that are <= t, written to out in candidate order; returns how many. out: room for
+/// m + 16 floats (the values past the count are scratch).
 std::size_t distancesAtMost(const float* cx, const float* cy, const float* cz, std::size_t m,
                             float px, float py, float pz, float t, float* out);
 

@@ -46,7 +46,7 @@ std::size_t boxRows(const std::vector<std::uint32_t>& cell_start, const std::vec
 double nearestSqrtSum(const Span* spans, std::size_t count, std::size_t m, float px, float py,
                       float pz, std::size_t want, float t, std::vector<float>& small,
                       std::vector<float>& scratch, float* kth) {
-  small.resize(m);
+  small.resize(m + 16);
   if (!(t > 0.f)) t = std::numeric_limits<float>::min();
   const auto within = [&](float limit) {
     std::size_t kept = 0;

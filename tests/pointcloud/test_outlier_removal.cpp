@@ -128,7 +128,7 @@ TEST(StatisticalOutlierRemoval, DistancesAtMostMatchesTheUnfusedKernels) {
     SCOPED_TRACE(vector ? "vector kernels" : "scalar kernels");
     for (int trial = 0; trial < 300; ++trial) {
       const std::size_t m = gen() % 300;
-      std::vector<float> cx(m), cy(m), cz(m), d2(m), out(m);
+      std::vector<float> cx(m), cy(m), cz(m), d2(m), out(m + 16);
       for (std::size_t i = 0; i < m; ++i) cx[i] = u(gen), cy[i] = u(gen), cz[i] = u(gen);
       if (m > 0 && trial % 5 == 0) cx[m / 2] = cx[0], cy[m / 2] = cy[0], cz[m / 2] = cz[0];  // a tie
       const float px = u(gen), py = u(gen), pz = u(gen);
