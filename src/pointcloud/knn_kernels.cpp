@@ -1,6 +1,11 @@
 #include "knn_kernels.hpp"
 
+// GCC 12's AVX-512 intrinsics fill their unused pass-through operand with a self-initialised
+// variable (_mm512_undefined_*), which -Wuninitialized reports inside the header once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <cmath>
@@ -154,28 +159,38 @@ void countAtMostManyScalar(const float* d2, std::size_t m, const float* t, std::
     for (int j = 0; j < 8; ++j) counts[j] += d2[i] <= t[j];
 }
 
+__attribute__((target("avx512f"))) inline std::int32_t sumLanes512(__m512i a) {
+  a = _mm512_add_epi32(a, _mm512_shuffle_i64x2(a, a, 0x4e));  // swap the 256-bit halves
+  a = _mm512_add_epi32(a, _mm512_shuffle_i64x2(a, a, 0xb1));  // swap 128-bit quarters
+  a = _mm512_add_epi32(a, _mm512_shuffle_epi32(a, static_cast<_MM_PERM_ENUM>(0x4e)));
+  a = _mm512_add_epi32(a, _mm512_shuffle_epi32(a, static_cast<_MM_PERM_ENUM>(0xb1)));
+  return _mm_cvtsi128_si32(_mm512_castsi512_si128(a));
+}
+
 // One 32-bit counter per lane and threshold (no mask-to-integer moves in the loop), summed
 // across the lanes at the end.
 __attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std::size_t m,
                                                            const float* t, std::size_t* counts) {
-  __m512 vt[8];
-  __m512i acc[8];
+  const __m512 t0 = _mm512_set1_ps(t[0]), t1 = _mm512_set1_ps(t[1]), t2 = _mm512_set1_ps(t[2]),
+               t3 = _mm512_set1_ps(t[3]), t4 = _mm512_set1_ps(t[4]), t5 = _mm512_set1_ps(t[5]),
+               t6 = _mm512_set1_ps(t[6]), t7 = _mm512_set1_ps(t[7]);
   const __m512i one = _mm512_set1_epi32(1);
-  for (int j = 0; j < 8; ++j) vt[j] = _mm512_set1_ps(t[j]), acc[j] = _mm512_setzero_si512();
+  __m512i c0 = _mm512_setzero_si512(), c1 = c0, c2 = c0, c3 = c0, c4 = c0, c5 = c0, c6 = c0, c7 = c0;
   for (std::size_t i = 0; i < m; i += 16) {
     const __mmask16 lanes =
         m - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (m - i)) - 1u);
     const __m512 v = _mm512_maskz_loadu_ps(lanes, d2 + i);
-    for (int j = 0; j < 8; ++j)
-      acc[j] = _mm512_mask_add_epi32(acc[j], _mm512_mask_cmp_ps_mask(lanes, v, vt[j], _CMP_LE_OQ), acc[j], one);
+    c0 = _mm512_mask_add_epi32(c0, _mm512_mask_cmp_ps_mask(lanes, v, t0, _CMP_LE_OQ), c0, one);
+    c1 = _mm512_mask_add_epi32(c1, _mm512_mask_cmp_ps_mask(lanes, v, t1, _CMP_LE_OQ), c1, one);
+    c2 = _mm512_mask_add_epi32(c2, _mm512_mask_cmp_ps_mask(lanes, v, t2, _CMP_LE_OQ), c2, one);
+    c3 = _mm512_mask_add_epi32(c3, _mm512_mask_cmp_ps_mask(lanes, v, t3, _CMP_LE_OQ), c3, one);
+    c4 = _mm512_mask_add_epi32(c4, _mm512_mask_cmp_ps_mask(lanes, v, t4, _CMP_LE_OQ), c4, one);
+    c5 = _mm512_mask_add_epi32(c5, _mm512_mask_cmp_ps_mask(lanes, v, t5, _CMP_LE_OQ), c5, one);
+    c6 = _mm512_mask_add_epi32(c6, _mm512_mask_cmp_ps_mask(lanes, v, t6, _CMP_LE_OQ), c6, one);
+    c7 = _mm512_mask_add_epi32(c7, _mm512_mask_cmp_ps_mask(lanes, v, t7, _CMP_LE_OQ), c7, one);
   }
-  alignas(64) std::int32_t lane[16];
-  for (int j = 0; j < 8; ++j) {
-    _mm512_store_si512(lane, acc[j]);
-    std::int32_t c = 0;
-    for (int l = 0; l < 16; ++l) c += lane[l];
-    counts[j] = static_cast<std::size_t>(c);
-  }
+  const __m512i c[8] = {c0, c1, c2, c3, c4, c5, c6, c7};
+  for (int j = 0; j < 8; ++j) counts[j] = static_cast<std::size_t>(sumLanes512(c[j]));
 }
 
 std::size_t distancesAtMostScalar(const float* cx, const float* cy, const float* cz,
