@@ -19,6 +19,23 @@ struct Span {
   std::size_t n;
 };
 
+std::vector<Span>& rowScratch() {
+  thread_local std::vector<Span> rows;
+  return rows;
+}
+
+// Distance from p to the nearest face of the cell box [lo, hi] of an n[0] x n[1] x n[2] grid
+// that is not a face of the whole grid (nothing lies beyond those); max() when there is none.
+float boxReach(const float p[3], const int lo[3], const int hi[3], const int n[3],
+               const float origin[3], float cell) {
+  float reach = std::numeric_limits<float>::max();
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > 0) reach = std::min(reach, p[a] - (origin[a] + static_cast<float>(lo[a]) * cell));
+    if (hi[a] < n[a] - 1) reach = std::min(reach, origin[a] + static_cast<float>(hi[a] + 1) * cell - p[a]);
+  }
+  return std::max(0.f, reach);
+}
+
 // The non-empty (y, z) rows of the cells [lo, hi] (inclusive, per axis) of a grid whose points
 // are sorted by cell, x fastest, as spans of the sorted arrays; returns their point count.
 std::size_t boxRows(const std::vector<std::uint32_t>& cell_start, const std::vector<float>& xs,
@@ -154,11 +171,11 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
   const double sum = nearestSqrtSum(&block, 1, m, px, py, pz, want, t, w.small, w.d2, &kth);
   w.guess = kth;
   if (!whole) {
-    // Points outside the block are at least r cells plus the gap to the home cell's faces away.
-    const float fx = px - (min_x_ + ci * cell_), fy = py - (min_y_ + cj * cell_),
-                fz = pz - (min_z_ + ck * cell_);
-    const float home = std::max(0.f, std::min({fx, cell_ - fx, fy, cell_ - fy, fz, cell_ - fz}));
-    const float reach = (r * cell_ + home) * (1.0f - 1e-4f);
+    // Points outside the block lie beyond one of its faces inside the grid.
+    const float p[3] = {px, py, pz}, origin[3] = {min_x_, min_y_, min_z_};
+    const int lo[3] = {ci - r, cj - r, ck - r}, hi[3] = {ci + r, cj + r, ck + r};
+    const int n[3] = {nx_, ny_, nz_};
+    const float reach = boxReach(p, lo, hi, n, origin, cell_) * (1.0f - 1e-4f);
     if (kth > reach * reach) return false;  // w.guess: the block's bound on the k-th distance
   }
   // PCL sums sqrt of the k + 1 nearest squared distances except the first (the query, 0),
@@ -169,45 +186,56 @@ bool StatisticalOutlierRemoval::meanFromBlock(std::size_t q, int ci, int cj, int
 
 void StatisticalOutlierRemoval::meanGrowing(std::size_t q, int r0, Scratch& w) {
   const std::uint32_t cell = point_cell_[q];
-  const int ci = static_cast<int>(cell % nx_);
-  const int cj = static_cast<int>((cell / nx_) % ny_);
-  const int ck = static_cast<int>(cell / (static_cast<std::uint32_t>(nx_) * ny_));
-  const std::size_t want = static_cast<std::size_t>(k_) + 1;
-  if (w.guess > 0.f && r0 > kBlockRadius) {
-    // After a block search whose k-th distance d was not proven: the k nearest lie within d,
-    // so the cells meeting the cube of half-width d around the query hold them. One search
-    // over those, proven when no cell outside the cube is nearer than its k-th distance.
-    const float p[3] = {qx_[q], qy_[q], qz_[q]};
-    const float lo_c[3] = {min_x_, min_y_, min_z_};
-    const int n[3] = {nx_, ny_, nz_};
-    const float d = std::sqrt(w.guess) * (1.0f + 1e-4f);
-    const float inv = 1.0f / cell_;
-    int lo[3], hi[3];
-    float reach = std::numeric_limits<float>::max();
-    for (int a = 0; a < 3; ++a) {
-      const float top = static_cast<float>(n[a] - 1);
-      lo[a] = static_cast<int>(std::min(top, std::max(0.f, std::floor((p[a] - d - lo_c[a]) * inv))));
-      hi[a] = static_cast<int>(std::min(top, std::max(0.f, std::floor((p[a] + d - lo_c[a]) * inv))));
-      if (lo[a] > 0) reach = std::min(reach, p[a] - (lo_c[a] + lo[a] * cell_));
-      if (hi[a] < n[a] - 1) reach = std::min(reach, lo_c[a] + (hi[a] + 1) * cell_ - p[a]);
-    }
-    thread_local std::vector<Span> rows;  // searched in place: no copy for one query
+  const int home[3] = {static_cast<int>(cell % nx_), static_cast<int>((cell / nx_) % ny_),
+                       static_cast<int>(cell / (static_cast<std::uint32_t>(nx_) * ny_))};
+  const int n[3] = {nx_, ny_, nz_};
+  const float p[3] = {qx_[q], qy_[q], qz_[q]};
+  const float origin[3] = {min_x_, min_y_, min_z_};
+  const std::size_t want_all = static_cast<std::size_t>(k_) + 1;
+  std::vector<Span>& rows = rowScratch();  // candidates searched in place, without a copy
+  // Searches the cells [lo, hi] from the limit t; true, with the mean stored, when no point
+  // outside them can be nearer than the k-th distance found. `found` receives that distance
+  // when the cells hold k + 1 points (0 otherwise).
+  const auto search = [&](const int lo[3], const int hi[3], float t, float* found) {
+    *found = 0.f;
     const std::size_t m = boxRows(cell_start_, xs_, ys_, zs_, nx_, ny_, lo, hi, rows);
-    if (m >= want) {
-      float kth = 0.f;
-      const double sum = nearestSqrtSum(rows.data(), rows.size(), m, p[0], p[1], p[2], want,
-                                        w.guess, w.small, w.d2, &kth);
-      reach = std::max(0.f, reach) * (1.0f - 1e-4f);
-      if (kth <= reach * reach || reach == std::numeric_limits<float>::max()) {
-        mean_dist_[q] = static_cast<float>(sum / k_);
-        w.guess = kth;
-        return;
-      }
-    }
-  }
+    const bool whole = lo[0] == 0 && lo[1] == 0 && lo[2] == 0 && hi[0] == nx_ - 1 &&
+                       hi[1] == ny_ - 1 && hi[2] == nz_ - 1;
+    if (m < want_all && !whole) return false;
+    float kth = 0.f;
+    const double sum = nearestSqrtSum(rows.data(), rows.size(), m, p[0], p[1], p[2],
+                                      std::min(want_all, m), t, w.small, w.d2, &kth);
+    *found = kth;
+    const float reach = boxReach(p, lo, hi, n, origin, cell_) * (1.0f - 1e-4f);
+    if (!whole && kth > reach * reach) return false;
+    mean_dist_[q] = static_cast<float>(sum / k_);
+    w.guess = kth;
+    return true;
+  };
+  // After a search whose k-th squared distance `bound` was not proven, the k nearest lie
+  // within sqrt(bound): the cells meeting the cube of that half-width (plus a margin) around
+  // the query hold them, and the search over those, from the limit `bound`, is proven.
+  float bound = r0 > kBlockRadius ? w.guess : 0.f;
   for (int r = r0;; r = r * 2) {
-    gather(ci, cj, ck, r, w);
-    if (meanFromBlock(q, ci, cj, ck, r, w)) return;
+    float found = 0.f;
+    if (bound > 0.f) {
+      const float d = std::sqrt(bound) * (1.0f + 1e-3f);
+      const float inv = 1.0f / cell_;
+      int lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        const float top = static_cast<float>(n[a] - 1);
+        lo[a] = static_cast<int>(std::min(top, std::max(0.f, std::floor((p[a] - d - origin[a]) * inv))));
+        hi[a] = static_cast<int>(std::min(top, std::max(0.f, std::floor((p[a] + d - origin[a]) * inv))));
+      }
+      if (search(lo, hi, bound, &found)) return;
+    }
+    // Blocks of doubling radius around the query's cell, until one is proven or holds k + 1
+    // points (a bound for the next round).
+    const int lo[3] = {std::max(home[0] - r, 0), std::max(home[1] - r, 0), std::max(home[2] - r, 0)};
+    const int hi[3] = {std::min(home[0] + r, nx_ - 1), std::min(home[1] + r, ny_ - 1),
+                       std::min(home[2] + r, nz_ - 1)};
+    if (search(lo, hi, 1.8f * (w.guess > 0.f ? w.guess : cell_ * cell_), &found)) return;
+    bound = found;
   }
 }
 
@@ -225,7 +253,7 @@ void StatisticalOutlierRemoval::blockMeans(std::size_t cell_begin, std::size_t c
     for (std::uint32_t s = qb; s < qe; ++s) {
       const std::uint32_t q = sorted_source_[s];
       if (!meanFromBlock(q, ci, cj, ck, kBlockRadius, w)) {
-        // With at least k + 1 candidates the failed search left its k-th distance, a bound.
+        // With k + 1 candidates the failed search left its k-th distance, a bound.
         wide.guess = w.cx.size() >= want ? w.guess : 0.f;
         meanGrowing(q, 2 * kBlockRadius, wide);
         w.guess = wide.guess;
