@@ -336,7 +336,7 @@ double sumSqrtSmallestBracketed(const float* v, std::size_t n, std::size_t k, fl
       *kth = top;
       return sum;
     }
-    if (nb <= 32) {
+    if (nb <= 8) {
       for (std::size_t i = 1; i < nb; ++i) {  // insertion sort: the bracket holds few values
         const float x = b[i];
         std::size_t j = i;
