@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace drqn::pointcloud::detail {
@@ -337,14 +338,19 @@ double sumSqrtSmallestBracketed(const float* v, std::size_t n, std::size_t k, fl
       return sum;
     }
     if (nb <= 8) {
-      for (std::size_t i = 1; i < nb; ++i) {  // insertion sort: the bracket holds few values
-        const float x = b[i];
-        std::size_t j = i;
-        for (; j > 0 && b[j - 1] > x; --j) b[j] = b[j - 1];
-        b[j] = x;
+      // An 8-input sorting network (19 compare-exchanges, no data-dependent branches).
+      float x[8];
+      std::fill(x, x + 8, std::numeric_limits<float>::infinity());
+      std::copy(b, b + nb, x);
+      static constexpr int kNet[19][2] = {{0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6},
+                                          {3, 7}, {0, 1}, {2, 3}, {4, 5}, {6, 7}, {2, 4}, {3, 5},
+                                          {1, 4}, {3, 6}, {1, 2}, {3, 4}, {5, 6}};
+      for (const auto& c : kNet) {
+        const float lo_v = std::min(x[c[0]], x[c[1]]), hi_v = std::max(x[c[0]], x[c[1]]);
+        x[c[0]] = lo_v, x[c[1]] = hi_v;
       }
-      for (std::size_t i = 0; i < need; ++i) sum += std::sqrt(static_cast<double>(b[i]));
-      *kth = b[need - 1];
+      for (std::size_t i = 0; i < need; ++i) sum += std::sqrt(static_cast<double>(x[i]));
+      *kth = x[need - 1];
       return sum;
     }
     if (pass == 3) return sum + sumSqrtSmallest(b, nb, need, kth);  // e.g. many ties

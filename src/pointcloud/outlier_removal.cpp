@@ -87,8 +87,8 @@ double nearestSqrtSum(const Span* spans, std::size_t count, std::size_t m, float
   ladder[7] = t;
   std::size_t counts[8];
   detail::countAtMostMany(small.data(), kept, ladder, counts);
-  int j = 0;
-  while (j < 7 && counts[j] < want) ++j;  // counts[7] == kept >= want
+  int j = 0;  // the first rung holding `want` (counts[7] == kept >= want), without branches
+  for (int i = 0; i < 7; ++i) j += counts[i] < want;
   scratch.resize(2 * kept);
   return detail::sumSqrtSmallestBracketed(small.data(), kept, want, j > 0 ? ladder[j - 1] : -1.0f,
                                           ladder[j], scratch.data(), kth);
