@@ -177,10 +177,7 @@ __attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std:
                t6 = _mm512_set1_ps(t[6]), t7 = _mm512_set1_ps(t[7]);
   const __m512i one = _mm512_set1_epi32(1);
   __m512i c0 = _mm512_setzero_si512(), c1 = c0, c2 = c0, c3 = c0, c4 = c0, c5 = c0, c6 = c0, c7 = c0;
-  for (std::size_t i = 0; i < m; i += 16) {
-    const __mmask16 lanes =
-        m - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (m - i)) - 1u);
-    const __m512 v = _mm512_maskz_loadu_ps(lanes, d2 + i);
+  const auto count = [&](const __m512 v, __mmask16 lanes) __attribute__((always_inline, target("avx512f"))) {
     c0 = _mm512_mask_add_epi32(c0, _mm512_mask_cmp_ps_mask(lanes, v, t0, _CMP_LE_OQ), c0, one);
     c1 = _mm512_mask_add_epi32(c1, _mm512_mask_cmp_ps_mask(lanes, v, t1, _CMP_LE_OQ), c1, one);
     c2 = _mm512_mask_add_epi32(c2, _mm512_mask_cmp_ps_mask(lanes, v, t2, _CMP_LE_OQ), c2, one);
@@ -189,6 +186,12 @@ __attribute__((target("avx512f"))) void countAtMostMany512(const float* d2, std:
     c5 = _mm512_mask_add_epi32(c5, _mm512_mask_cmp_ps_mask(lanes, v, t5, _CMP_LE_OQ), c5, one);
     c6 = _mm512_mask_add_epi32(c6, _mm512_mask_cmp_ps_mask(lanes, v, t6, _CMP_LE_OQ), c6, one);
     c7 = _mm512_mask_add_epi32(c7, _mm512_mask_cmp_ps_mask(lanes, v, t7, _CMP_LE_OQ), c7, one);
+  };
+  std::size_t i = 0;
+  for (; i + 16 <= m; i += 16) count(_mm512_loadu_ps(d2 + i), static_cast<__mmask16>(0xffff));
+  if (i < m) {
+    const auto lanes = static_cast<__mmask16>((1u << (m - i)) - 1u);
+    count(_mm512_maskz_loadu_ps(lanes, d2 + i), lanes);
   }
   const __m512i c[8] = {c0, c1, c2, c3, c4, c5, c6, c7};
   for (int j = 0; j < 8; ++j) counts[j] = static_cast<std::size_t>(sumLanes512(c[j]));
@@ -211,24 +214,34 @@ std::size_t distancesAtMostScalar(const float* cx, const float* cy, const float*
 
 // Distances, comparison and compaction in registers; each block's compressed vector is stored
 // whole at the end of the kept values (a compressing store to memory is much slower).
+// One block of 16 candidates (the lanes set) of distancesAtMost512.
+__attribute__((target("avx512f"), always_inline)) inline std::size_t distancesBlock512(
+    const float* cx, const float* cy, const float* cz, __mmask16 lanes, __m512 qx, __m512 qy,
+    __m512 qz, __m512 vt, float* out) {
+  const __m512 dx = _mm512_sub_ps(qx, _mm512_maskz_loadu_ps(lanes, cx));
+  const __m512 dy = _mm512_sub_ps(qy, _mm512_maskz_loadu_ps(lanes, cy));
+  const __m512 dz = _mm512_sub_ps(qz, _mm512_maskz_loadu_ps(lanes, cz));
+  __m512 r = _mm512_mul_ps(dx, dx);
+  r = _mm512_add_ps(r, _mm512_mul_ps(dy, dy));
+  r = _mm512_add_ps(r, _mm512_mul_ps(dz, dz));
+  const __mmask16 keep = _mm512_mask_cmp_ps_mask(lanes, r, vt, _CMP_LE_OQ);
+  _mm512_storeu_ps(out, _mm512_maskz_compress_ps(keep, r));
+  return static_cast<std::size_t>(__builtin_popcount(keep));
+}
+
 __attribute__((target("avx512f"))) std::size_t distancesAtMost512(
     const float* cx, const float* cy, const float* cz, std::size_t m, float px, float py,
     float pz, float t, float* out) {
   const __m512 qx = _mm512_set1_ps(px), qy = _mm512_set1_ps(py), qz = _mm512_set1_ps(pz);
   const __m512 vt = _mm512_set1_ps(t);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < m; i += 16) {
-    const __mmask16 lanes =
-        m - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (m - i)) - 1u);
-    const __m512 dx = _mm512_sub_ps(qx, _mm512_maskz_loadu_ps(lanes, cx + i));
-    const __m512 dy = _mm512_sub_ps(qy, _mm512_maskz_loadu_ps(lanes, cy + i));
-    const __m512 dz = _mm512_sub_ps(qz, _mm512_maskz_loadu_ps(lanes, cz + i));
-    __m512 r = _mm512_mul_ps(dx, dx);
-    r = _mm512_add_ps(r, _mm512_mul_ps(dy, dy));
-    r = _mm512_add_ps(r, _mm512_mul_ps(dz, dz));
-    const __mmask16 keep = _mm512_mask_cmp_ps_mask(lanes, r, vt, _CMP_LE_OQ);
-    _mm512_storeu_ps(out + kept, _mm512_maskz_compress_ps(keep, r));
-    kept += static_cast<std::size_t>(__builtin_popcount(keep));
+  std::size_t kept = 0, i = 0;
+  for (; i + 16 <= m; i += 16) {
+    kept += distancesBlock512(cx + i, cy + i, cz + i, static_cast<__mmask16>(0xffff), qx, qy, qz,
+                              vt, out + kept);
+  }
+  if (i < m) {
+    kept += distancesBlock512(cx + i, cy + i, cz + i, static_cast<__mmask16>((1u << (m - i)) - 1u),
+                              qx, qy, qz, vt, out + kept);
   }
   return kept;
 }
@@ -251,17 +264,21 @@ __attribute__((target("avx512f"))) void split512(const float* v, std::size_t n, 
                                                  std::size_t* nb) {
   const __m512 vlo = _mm512_set1_ps(lo), vhi = _mm512_set1_ps(hi);
   std::size_t ca = 0, cb = 0;
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 lanes =
-        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (n - i)) - 1u);
-    const __m512 x = _mm512_maskz_loadu_ps(lanes, v + i);
+  // Whole compressed vectors are stored: a and b have 16 floats of room past their values,
+  // and with v == b each store ends before the first value not yet loaded.
+  const auto split = [&](const __m512 x, __mmask16 lanes) __attribute__((always_inline, target("avx512f"))) {
     const __mmask16 in_a = _mm512_mask_cmp_ps_mask(lanes, x, vlo, _CMP_LE_OQ);
     const __mmask16 in_b = _mm512_mask_cmp_ps_mask(lanes & ~in_a, x, vhi, _CMP_LE_OQ);
-    const unsigned pa = static_cast<unsigned>(__builtin_popcount(in_a));
-    const unsigned pb = static_cast<unsigned>(__builtin_popcount(in_b));
-    _mm512_mask_storeu_ps(a + ca, static_cast<__mmask16>((1u << pa) - 1u), _mm512_maskz_compress_ps(in_a, x));
-    _mm512_mask_storeu_ps(b + cb, static_cast<__mmask16>((1u << pb) - 1u), _mm512_maskz_compress_ps(in_b, x));
-    ca += pa, cb += pb;
+    _mm512_storeu_ps(a + ca, _mm512_maskz_compress_ps(in_a, x));
+    _mm512_storeu_ps(b + cb, _mm512_maskz_compress_ps(in_b, x));
+    ca += static_cast<std::size_t>(__builtin_popcount(in_a));
+    cb += static_cast<std::size_t>(__builtin_popcount(in_b));
+  };
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) split(_mm512_loadu_ps(v + i), static_cast<__mmask16>(0xffff));
+  if (i < n) {
+    const auto lanes = static_cast<__mmask16>((1u << (n - i)) - 1u);
+    split(_mm512_maskz_loadu_ps(lanes, v + i), lanes);
   }
   *na = ca, *nb = cb;
 }
@@ -269,11 +286,9 @@ __attribute__((target("avx512f"))) void split512(const float* v, std::size_t n, 
 // Sum of sqrt over all of v[0, n), in double lanes.
 __attribute__((target("avx512f"))) double sumSqrtAll512(const float* v, std::size_t n) {
   __m512d acc = _mm512_setzero_pd();
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 lanes =
-        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << (n - i)) - 1u);
-    acc = addSqrt512(acc, _mm512_maskz_loadu_ps(lanes, v + i));  // padding: sqrt(0)
-  }
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) acc = addSqrt512(acc, _mm512_loadu_ps(v + i));
+  if (i < n) acc = addSqrt512(acc, _mm512_maskz_loadu_ps(static_cast<__mmask16>((1u << (n - i)) - 1u), v + i));  // padding: sqrt(0)
   alignas(64) double lane[8];
   _mm512_store_pd(lane, acc);
   return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
@@ -316,8 +331,8 @@ std::size_t distancesAtMost(const float* cx, const float* cy, const float* cz, s
 
 double sumSqrtSmallestBracketed(const float* v, std::size_t n, std::size_t k, float lo, float hi,
                                 float* scratch, float* kth) {
-  float* a = scratch;      // values <= lo of the current pass: all among the k smallest
-  float* b = scratch + n;  // values in (lo, hi]: the k-th smallest is one of them
+  float* a = scratch;           // values <= lo of the current pass: all among the k smallest
+  float* b = scratch + n + 16;  // values in (lo, hi]: the k-th smallest is one of them
   const float* src = v;
   std::size_t m = n, need = k;
   double sum = 0.0;

@@ -30,7 +30,7 @@ double sumSqrtSmallest(const float* v, std::size_t n, std::size_t k, float* kth)
 
 /// sumSqrtSmallest given a bracket of the k-th smallest: fewer than k values of v[0, n) are
 /// <= lo and at least k are <= hi (lo < hi; lo < 0 when there is no lower bound). Only the
-/// values in (lo, hi] are selected among. scratch: room for 2n floats.
+/// values in (lo, hi] are selected among. scratch: room for 2n + 32 floats.
 double sumSqrtSmallestBracketed(const float* v, std::size_t n, std::size_t k, float lo, float hi,
                                 float* scratch, float* kth);
 

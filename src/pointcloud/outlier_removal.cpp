@@ -89,7 +89,7 @@ double nearestSqrtSum(const Span* spans, std::size_t count, std::size_t m, float
   detail::countAtMostMany(small.data(), kept, ladder, counts);
   int j = 0;  // the first rung holding `want` (counts[7] == kept >= want), without branches
   for (int i = 0; i < 7; ++i) j += counts[i] < want;
-  scratch.resize(2 * kept);
+  scratch.resize(2 * kept + 32);
   return detail::sumSqrtSmallestBracketed(small.data(), kept, want, j > 0 ? ladder[j - 1] : -1.0f,
                                           ladder[j], scratch.data(), kth);
 }

@@ -103,7 +103,7 @@ TEST(StatisticalOutlierRemoval, KernelsMatchBruteForce) {
       float lo = gen() % 3 == 0 ? -1.f : sorted[gen() % k];
       if (count_at_most(lo) >= k) lo = -1.f;
       const float hi = sorted[k - 1 + gen() % (n - k + 1)];
-      std::vector<float> scratch(2 * n);
+      std::vector<float> scratch(2 * n + 32);
       float kth_b = -1.f;
       const double sum_b = detail::sumSqrtSmallestBracketed(v.data(), n, k, lo, hi, scratch.data(), &kth_b);
       ASSERT_EQ(kth_b, sorted[k - 1]) << "n " << n << " k " << k << " lo " << lo << " hi " << hi;
