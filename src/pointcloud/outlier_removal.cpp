@@ -338,7 +338,11 @@ void StatisticalOutlierRemoval::filter(const Cloud& in, Cloud& out, int threads)
                        : static_cast<std::size_t>(
                              std::lower_bound(cell_start_.begin(), cell_start_.end(), target) -
                              cell_start_.begin());
-      pool.emplace_back([this, begin, end] { blockMeans(begin, end); });
+      if (t == threads) {
+        blockMeans(begin, end);  // the last share on the calling thread
+      } else {
+        pool.emplace_back([this, begin, end] { blockMeans(begin, end); });
+      }
       begin = std::max(begin, end);
     }
     for (auto& th : pool) th.join();
