@@ -28,15 +28,6 @@ void squaredDistancesScalar(const float* cx, const float* cy, const float* cz, s
   }
 }
 
-std::size_t keepBelowScalar(const float* d2, std::size_t m, float t, float* out) {
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < m; ++i) {
-    out[kept] = d2[i];
-    kept += d2[i] <= t;
-  }
-  return kept;
-}
-
 __attribute__((target("avx512f"))) void squaredDistances512(const float* cx, const float* cy,
                                                              const float* cz, std::size_t m,
                                                              float px, float py, float pz,
@@ -54,20 +45,6 @@ __attribute__((target("avx512f"))) void squaredDistances512(const float* cx, con
     _mm512_storeu_ps(d2 + i, r);
   }
   if (i < m) squaredDistancesScalar(cx + i, cy + i, cz + i, m - i, px, py, pz, d2 + i);
-}
-
-__attribute__((target("avx512f"))) std::size_t keepBelow512(const float* d2, std::size_t m,
-                                                             float t, float* out) {
-  const __m512 vt = _mm512_set1_ps(t);
-  std::size_t kept = 0, i = 0;
-  for (; i + 16 <= m; i += 16) {
-    const __m512 v = _mm512_loadu_ps(d2 + i);
-    const __mmask16 keep = _mm512_cmp_ps_mask(v, vt, _CMP_LE_OQ);
-    _mm512_mask_compressstoreu_ps(out + kept, keep, v);
-    kept += static_cast<std::size_t>(__builtin_popcount(keep));
-  }
-  if (i < m) kept += keepBelowScalar(d2 + i, m - i, t, out + kept);
-  return kept;
 }
 
 double sumSqrtSmallestScalar(const float* v, std::size_t n, std::size_t k, float* kth) {
@@ -305,10 +282,6 @@ void squaredDistances(const float* cx, const float* cy, const float* cz, std::si
   } else {
     squaredDistancesScalar(cx, cy, cz, m, px, py, pz, d2);
   }
-}
-
-std::size_t keepBelow(const float* d2, std::size_t m, float t, float* out) {
-  return kAvx512 ? keepBelow512(d2, m, t, out) : keepBelowScalar(d2, m, t, out);
 }
 
 void countAtMostMany(const float* d2, std::size_t m, const float* t, std::size_t* counts) {

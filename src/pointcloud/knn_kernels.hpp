@@ -18,9 +18,6 @@ void squaredDistances(const float* cx, const float* cy, const float* cz, std::si
 std::size_t distancesAtMost(const float* cx, const float* cy, const float* cz, std::size_t m,
                             float px, float py, float pz, float t, float* out);
 
-/// Copies the values of d2[0, m) that are <= t to out (in order); returns how many.
-std::size_t keepBelow(const float* d2, std::size_t m, float t, float* out);
-
 /// counts[j] = number of values of d2[0, m) that are <= t[j], for the 8 thresholds t[0..7].
 void countAtMostMany(const float* d2, std::size_t m, const float* t, std::size_t* counts);
 

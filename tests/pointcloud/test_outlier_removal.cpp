@@ -89,13 +89,6 @@ TEST(StatisticalOutlierRemoval, KernelsMatchBruteForce) {
       for (std::size_t i = 0; i < k; ++i) expect += std::sqrt(static_cast<double>(sorted[i]));
       ASSERT_EQ(kth, sorted[k - 1]) << "n " << n << " k " << k;
       ASSERT_NEAR(sum, expect, 1e-12 * std::max(1.0, expect)) << "n " << n << " k " << k;
-      const float t = sorted[gen() % n];
-      std::vector<float> out(n + 16);
-      const std::size_t kept = detail::keepBelow(v.data(), n, t, out.data());
-      std::vector<float> want;
-      for (float x : v) if (x <= t) want.push_back(x);
-      ASSERT_EQ(kept, want.size());
-      ASSERT_TRUE(std::equal(want.begin(), want.end(), out.begin()));
       // The same selection given a bracket (lo, hi] of the k-th smallest.
       const auto count_at_most = [&](float x) {
         return static_cast<std::size_t>(std::upper_bound(sorted.begin(), sorted.end(), x) - sorted.begin());
