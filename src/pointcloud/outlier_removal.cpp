@@ -63,7 +63,7 @@ std::size_t boxRows(const std::vector<std::uint32_t>& cell_start, const std::vec
 double nearestSqrtSum(const Span* spans, std::size_t count, std::size_t m, float px, float py,
                       float pz, std::size_t want, float t, std::vector<float>& small,
                       std::vector<float>& scratch, float* kth) {
-  small.resize(m + 16);
+  if (small.size() < m + 16) small.resize(m + 16);  // grown only: no refill per query
   if (!(t > 0.f)) t = std::numeric_limits<float>::min();
   const auto within = [&](float limit) {
     std::size_t kept = 0;
@@ -89,7 +89,7 @@ double nearestSqrtSum(const Span* spans, std::size_t count, std::size_t m, float
   detail::countAtMostMany(small.data(), kept, ladder, counts);
   int j = 0;  // the first rung holding `want` (counts[7] == kept >= want), without branches
   for (int i = 0; i < 7; ++i) j += counts[i] < want;
-  scratch.resize(2 * kept + 32);
+  if (scratch.size() < 2 * kept + 32) scratch.resize(2 * kept + 32);
   return detail::sumSqrtSmallestBracketed(small.data(), kept, want, j > 0 ? ladder[j - 1] : -1.0f,
                                           ladder[j], scratch.data(), kth);
 }
