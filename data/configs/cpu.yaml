@@ -5,8 +5,7 @@
 #   5e-4 (smaller batches, noisier gradients), 3-step returns, rewards scaled by 0.01 for the
 #   Huber loss (the paper's ±500 terms would sit deep in its linear part), target copy every
 #   250 updates, ε decayed over 60k steps (the curriculum judges exploring episodes), a
-#   wall-time budget, and 35 % of the training episodes drawn from the office-like (20 %) and
-#   coffee-like (15 %) generators, on training seeds (never evaluation's 0…199).
+#   wall-time budget.
 seed: 0
 network: drqn
 architecture:
@@ -40,8 +39,6 @@ train:
   checkpoint_every: 50000
   reward_scale: 0.01
   max_wall_s: 5400
-  office_share: 0.2
-  coffee_share: 0.15
 curriculum:
   enabled: true
   start_level: 0

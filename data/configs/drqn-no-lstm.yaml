@@ -35,8 +35,6 @@ train:
   checkpoint_every: 50000
   reward_scale: 0.01
   max_wall_s: 5400
-  office_share: 0.2
-  coffee_share: 0.15
 curriculum:
   enabled: true
   start_level: 0
