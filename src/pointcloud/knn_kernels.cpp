@@ -17,15 +17,18 @@
 namespace drqn::pointcloud::detail {
 namespace {
 
+// The squared distance in the order every path uses (x, then y, then z; no fused multiply-add).
+inline float squaredDistance(float px, float py, float pz, float x, float y, float z) {
+  const float dx = px - x, dy = py - y, dz = pz - z;
+  float r = dx * dx;
+  r += dy * dy;
+  r += dz * dz;
+  return r;
+}
+
 void squaredDistancesScalar(const float* cx, const float* cy, const float* cz, std::size_t m,
                             float px, float py, float pz, float* d2) {
-  for (std::size_t i = 0; i < m; ++i) {
-    const float dx = px - cx[i], dy = py - cy[i], dz = pz - cz[i];
-    float r = dx * dx;
-    r += dy * dy;
-    r += dz * dz;
-    d2[i] = r;
-  }
+  for (std::size_t i = 0; i < m; ++i) d2[i] = squaredDistance(px, py, pz, cx[i], cy[i], cz[i]);
 }
 
 __attribute__((target("avx512f"))) void squaredDistances512(const float* cx, const float* cy,
@@ -179,10 +182,7 @@ std::size_t distancesAtMostScalar(const float* cx, const float* cy, const float*
                                   float* out) {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < m; ++i) {
-    const float dx = px - cx[i], dy = py - cy[i], dz = pz - cz[i];
-    float r = dx * dx;
-    r += dy * dy;
-    r += dz * dz;
+    const float r = squaredDistance(px, py, pz, cx[i], cy[i], cz[i]);
     out[kept] = r;
     kept += r <= t;
   }
