@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
                "printing SR (success rate), ER (expected return), RT (reach time of the\n"
                "successful episodes) and AAVC (average angular velocity change)."};
   app.set_version_flag("--version", DRQN_VERSION_STRING);
-  std::string model_path, policy_name = "model", config_path, json_path, traj_dir, dwa_config_path;
+  std::string model_path, policy_name = "model", config_path, json_path, traj_dir, dwa_config_path,
+      failures_path;
   std::vector<std::string> scenarios;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
                  "sensing (2D slice) from its metadata");
   app.add_option("--threads", threads, "worker threads")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--json", json_path, "write the metrics as JSON here");
+  app.add_option("--failures", failures_path,
+                 "write one CSV row per failed episode: outcome, the obstacle hit, its part, what the "
+                 "costmap showed there");
   app.add_option("--trajectories", traj_dir, "write top views of the first successes and every failure here");
   app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
       ->capture_default_str();
@@ -132,6 +136,8 @@ int main(int argc, char** argv) {
     if (!traj_dir.empty()) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
+    std::vector<std::string> collision_lines;
+    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
       nav::EvalOptions opt;
@@ -150,6 +156,21 @@ int main(int argc, char** argv) {
       }
       const auto results = nav::runEpisodes(t.env, *policy, opt);
       all.push_back(nav::summarize(t.label, results));
+      std::vector<nav::CollisionCause> causes;
+      for (const auto& r : results) {
+        if (r.success) continue;
+        failures_csv += t.label + "," + std::to_string(r.seed) + "," + (r.collision ? "collision" : "timeout") +
+                        "," + std::to_string(r.steps);
+        if (r.cause) {
+          causes.push_back(*r.cause);
+          failures_csv += "," + std::to_string(r.cause->obstacle) + "," + r.cause->type + "," +
+                          (r.cause->elevated ? "1" : "0") + "," + nav::toString(r.cause->map) + "\n";
+        } else {
+          failures_csv += ",,,,\n";
+        }
+      }
+      if (!causes.empty())
+        collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
       if (!traj_dir.empty()) {
         int drawn = 0;
         for (const auto& r : results) {
@@ -176,6 +197,11 @@ int main(int argc, char** argv) {
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);
+    if (!collision_lines.empty()) {
+      std::cout << "where the robot hit (the costmap it acted on):\n";
+      for (const auto& l : collision_lines) std::cout << "  " << l << "\n";
+    }
+    if (!failures_path.empty()) writeFileAtomically(failures_path, failures_csv);
     if (!json_path.empty()) writeFileAtomically(json_path, nav::metricsJson(all));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "drqn-eval: %s\n", e.what());

@@ -2,12 +2,14 @@
 /// success rate, expected return, reach time and average angular velocity change.
 #pragma once
 
+#include "drqn/nav/collision.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/env.hpp"
 #include "drqn/sim/scenario.hpp"
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,7 @@ struct EpisodeResult {
   sim::Scenario scenario;        ///< the layout the episode ran in
   std::vector<sim::Pose2D> trajectory;  ///< start pose, then the pose after each step
   std::vector<int> actions;
+  std::optional<CollisionCause> cause;  ///< set for a collision
 };
 
 /// Metrics of one scenario family or file (DESIGN.md). Rates are fractions in [0, 1].
