@@ -49,7 +49,6 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
   double last_w = 0.0;
   for (;;) {
     const int a = policy.act(obs);
-    const sim::Pose2D sensed = env.pose();
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);
     r.trajectory.push_back(s.info.pose);
@@ -61,14 +60,15 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
       r.success = s.info.success;
       r.collision = s.info.collision;
       r.timeout = !s.info.success && !s.info.collision;
-      if (r.collision && obs.maps.size() >= static_cast<std::size_t>(env.costmap().rows()) *
-                                               static_cast<std::size_t>(env.costmap().cols())) {
-        // The newest costmap of the observation the policy acted on.
-        const int rows = env.costmap().rows(), cols = env.costmap().cols();
-        const std::size_t cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+      const int rows = env.costmap().rows(), cols = env.costmap().cols();
+      const std::size_t cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+      if (r.collision && obs.maps.size() >= cells) {
+        // The newest costmap of the observation the policy acted on, sensed at the pose before
+        // the step (the trajectory's second-to-last entry).
         r.cause = diagnoseCollision(r.scenario, env.world().primitives(), env.config().robot.body,
                                     s.info.pose, obs.maps.data() + obs.maps.size() - cells, rows,
-                                    cols, env.config().costmap.resolution_m, sensed);
+                                    cols, env.config().costmap.resolution_m,
+                                    r.trajectory[r.trajectory.size() - 2]);
       }
       break;
     }
