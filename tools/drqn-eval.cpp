@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool no_noise = false, quiet = false;
+  bool no_noise = false, quiet = false, shield = false, no_shield = false;
+  nav::ShieldConfig shield_config;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
@@ -77,6 +78,13 @@ int main(int argc, char** argv) {
   app.add_option("--trajectories", traj_dir, "write top views of the first successes and every failure here");
   app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
       ->capture_default_str();
+  app.add_flag("--shield", shield, "act through the action shield: the best action whose next motion keeps clear "
+               "of the costmap's obstacles (docs/shield.md)");
+  app.add_flag("--no-shield", no_shield, "act without the shield even if the model was trained with one");
+  app.add_option("--shield-horizon", shield_config.horizon_s, "shield: seconds each action is checked ahead")
+      ->capture_default_str();
+  app.add_option("--shield-margin", shield_config.margin_m, "shield: clearance added to the robot radius, m")
+      ->capture_default_str();
   app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
   app.add_flag("--quiet", quiet, "no progress line");
   try {
@@ -95,6 +103,7 @@ int main(int argc, char** argv) {
     }
     if (no_noise) base.noise.enabled = false;
     std::unique_ptr<nav::Policy> policy;
+    if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
     if (!dwa_config_path.empty() && policy_name != "dwa") throw nav::Error("--dwa-config needs --policy dwa");
     if (policy_name == "greedy") {
       if (!model_path.empty()) throw nav::Error("--model and --policy greedy exclude each other");
@@ -109,6 +118,17 @@ int main(int argc, char** argv) {
       // A model trained on the 2D-slice costmap is evaluated on it: from its metadata, unless an
       // environment is given (checkCompatible then refuses one that differs).
       if (config_path.empty()) model->applySensing(base);
+      if (shield && no_shield) throw nav::Error("--shield and --no-shield exclude each other");
+      if (!shield && !no_shield && model->info().shield.enabled) {
+        shield = true;
+        if (app.count("--shield-horizon") == 0) shield_config.horizon_s = model->info().shield.horizon_s;
+        if (app.count("--shield-margin") == 0) shield_config.margin_m = model->info().shield.margin_m;
+      }
+      if (no_shield) model->setShield(std::nullopt);
+      if (shield) {
+        shield_config.enabled = true;
+        model->setShield(nav::ActionShield(shield_config, base.costmap, base.robot.body.radius_m));
+      }
       policy = std::move(model);
     }
 
@@ -193,7 +213,11 @@ int main(int argc, char** argv) {
     const std::string policy_text = policy_name == "greedy" ? "greedy (straight to the goal)"
                                     : policy_name == "dwa"  ? "dwa (" + (dwa_config_path.empty() ? std::string("default parameters") : dwa_config_path) + ")"
                                                             : model_path;
-    std::cout << "policy: " << policy_text
+    char shield_text[96] = "";
+    if (shield && policy_name == "model")
+      std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
+                    shield_config.margin_m);
+    std::cout << "policy: " << policy_text << shield_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);

@@ -47,3 +47,5 @@ curriculum:
 env:
   scenario:
     family: random
+  pipeline:
+    sor_k: 10

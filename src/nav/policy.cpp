@@ -82,14 +82,42 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
       info.slice_max_height_m = number("costmap.slice_max_height");
     }
   }
+  if (get("pipeline.sor_k")) {
+    const double k = number("pipeline.sor_k");
+    if (k < 1 || k > 1e6 || k != std::floor(k)) throw Error("model metadata: pipeline.sor_k = '" + *get("pipeline.sor_k") + "' is not a neighbour count");
+    info.sor_k = static_cast<int>(k);
+  }
+  if (get("pipeline.sor_std")) info.sor_std = number("pipeline.sor_std");
+  if (const auto* sh = get("shield")) {
+    info.shield.enabled = *sh == "1";
+    if (info.shield.enabled) {
+      info.shield.horizon_s = number("shield.horizon");
+      info.shield.margin_m = number("shield.margin");
+      info.shield.validate();
+    }
+  }
   return info;
 }
 
-std::string sensingMetadata(const costmap::CostmapConfig& costmap) {
-  if (!costmap.slice_2d) return "costmap.slice_2d=0\n";
+std::string sensingMetadata(const costmap::CostmapConfig& costmap, const pointcloud::PipelineConfig& pipeline) {
+  char buf[320];
+  std::string out;
+  if (!costmap.slice_2d) {
+    out = "costmap.slice_2d=0\n";
+  } else {
+    std::snprintf(buf, sizeof buf, "costmap.slice_2d=1\ncostmap.slice_min_height=%.17g\ncostmap.slice_max_height=%.17g\n",
+                  costmap.slice_min_height_m, costmap.slice_max_height_m);
+    out = buf;
+  }
+  std::snprintf(buf, sizeof buf, "pipeline.sor_k=%d\npipeline.sor_std=%.17g\n", pipeline.sor_k, pipeline.sor_std);
+  return out + buf;
+}
+
+std::string shieldMetadata(const ShieldConfig& shield) {
+  if (!shield.enabled) return "";
   char buf[160];
-  std::snprintf(buf, sizeof buf, "costmap.slice_2d=1\ncostmap.slice_min_height=%.17g\ncostmap.slice_max_height=%.17g\n",
-                costmap.slice_min_height_m, costmap.slice_max_height_m);
+  std::snprintf(buf, sizeof buf, "shield=1\nshield.horizon=%.17g\nshield.margin=%.17g\n", shield.horizon_s,
+                shield.margin_m);
   return buf;
 }
 
@@ -100,7 +128,14 @@ ModelPolicy::ModelPolicy(rl::Network<float> network, bool carry_state)
 }
 
 ModelPolicy::ModelPolicy(rl::Network<float> network, const ModelInfo& info)
-    : policy_(std::move(network), info.stored_state), info_(info) {}
+    : policy_(std::move(network), info.stored_state), info_(info) {
+  if (info_.shield.enabled) {
+    // The trained shield on the default 0.1 m grid of the network's map size and sim's robot.
+    costmap::CostmapConfig grid;
+    grid.size_m = policy_.network().config().map_height * grid.resolution_m;
+    shield_.emplace(info_.shield, grid, sim::RobotBody{}.radius_m);
+  }
+}
 
 ModelPolicy ModelPolicy::load(const std::string& path) {
   rl::Network<float> net = rl::loadModel(path);
@@ -163,17 +198,24 @@ void ModelPolicy::applySensing(sim::EnvConfig& env) const {
     env.costmap.slice_min_height_m = info_.slice_min_height_m;
     env.costmap.slice_max_height_m = info_.slice_max_height_m;
   }
+  env.pipeline.sor_k = info_.sor_k;
+  env.pipeline.sor_std = info_.sor_std;
 }
 
 int ModelPolicy::act(const sim::Observation& observation) {
   const auto& c = policy_.network().config();
-  return policy_.act(newestFrame(observation, c.map_height, c.map_width));
+  const rl::Frame f = newestFrame(observation, c.map_height, c.map_width);
+  const int greedy = policy_.act(f);
+  if (!shield_) return greedy;
+  return ActionShield::best(policy_.qValues().data(), shield_->unsafe(f.map));
 }
 
 std::unique_ptr<Policy> ModelPolicy::clone() const {
   rl::Network<float> copy(policy_.network().config(), 0);
   copy.copyParametersFrom(policy_.network());
-  return std::make_unique<ModelPolicy>(std::move(copy), info_);
+  auto out = std::make_unique<ModelPolicy>(std::move(copy), info_);
+  out->setShield(shield_);
+  return out;
 }
 
 }  // namespace drqn::nav

@@ -139,7 +139,7 @@ void TrainConfig::validate() const {
 
 TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& base_dir) {
   TrainConfig c;
-  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "env"});
+  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "env"});
   read(root, "", "seed", c.seed);
   read(root, "", "algorithm", c.algorithm);
   if (c.algorithm != "dqn" && c.algorithm != "ppo") bad("algorithm", "'" + c.algorithm + "' is neither dqn nor ppo");
@@ -267,6 +267,12 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(cu, "curriculum", "window", c.curriculum.window);
   read(cu, "curriculum", "threshold", c.curriculum.threshold);
 
+  try {
+    c.shield = ShieldConfig::fromYaml(root["shield"]);
+  } catch (const std::exception& e) {
+    throw Error(e.what());
+  }
+  if (c.shield.enabled && c.algorithm == "ppo") throw Error("shield.enabled: the shield needs algorithm dqn (Q-values)");
   c.env_node = root["env"] ? YAML::Clone(root["env"]) : YAML::Node(YAML::NodeType::Map);
   try {
     c.env = sim::EnvConfig::fromYaml(c.env_node, base_dir);
@@ -363,6 +369,11 @@ YAML::Node TrainConfig::toYaml() const {
   cu["window"] = curriculum.window;
   cu["threshold"] = curriculum.threshold;
   root["curriculum"] = cu;
+  YAML::Node sh;
+  sh["enabled"] = shield.enabled;
+  sh["horizon"] = shield.horizon_s;
+  sh["margin"] = shield.margin_m;
+  root["shield"] = sh;
   root["env"] = env_node;
   return root;
 }

@@ -138,6 +138,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
     ppo_ = std::make_unique<rl::PpoAgent>(config_.ppoAgent());
   } else {
     agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
+    if (config_.shield.enabled) shield_.emplace(config_.shield, config_.env.costmap, config_.env.robot.body.radius_m);
   }
   level_ = config_.curriculum.enabled ? config_.curriculum.start_level : config_.env.scenario.level;
   const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
@@ -170,7 +171,7 @@ void Trainer::saveModel(const std::string& path) const {
   std::ostringstream meta;
   meta << "agent=" << (ppo_ ? "ppo" : "dqn") << "\nupdates=" << updates() << "\nenv_steps=" << env_steps_
        << "\nstored_state=" << (!ppo_ && config_.agent.stored_state ? 1 : 0) << "\n"
-       << sensingMetadata(config_.env.costmap);
+       << sensingMetadata(config_.env.costmap, config_.env.pipeline) << shieldMetadata(config_.shield);
   rl::saveModel(network(), path, meta.str());
 }
 
@@ -235,6 +236,21 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       const bool explore = s.rng.uniform() < eps;
       const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
       action = explore ? random_action : s.selector.greedy(model);
+      if (shield_) {
+        // Through the shield: a vetoed choice becomes the best safe action (explore: a
+        // random safe one, drawn from the same uniform variate).
+        const std::uint32_t unsafe = shield_->unsafe(newestFrame(s.obs, net.map_height, net.map_width).map);
+        if (unsafe & (1u << action)) {
+          if (explore) {
+            int safe[sim::kNumActions], count = 0;
+            for (int a = 0; a < sim::kNumActions; ++a)
+              if (!(unsafe & (1u << a))) safe[count++] = a;
+            action = count ? safe[random_action % count] : action;
+          } else {
+            action = ActionShield::best(s.selector.output().data(), unsafe);
+          }
+        }
+      }
     }
     sim::StepResult r = s.env.step(action);
     s.actions.push_back(action);
@@ -359,6 +375,7 @@ void Trainer::evaluate() {
   info.agent = ppo_ ? "ppo" : "dqn";
   info.stored_state = !ppo_ && config_.agent.stored_state;
   ModelPolicy policy(std::move(copy), info);
+  if (shield_) policy.setShield(*shield_);
   EvalOptions opt;
   opt.episodes = config_.train.eval_episodes;
   opt.first_seed = config_.train.eval_seed;

@@ -67,12 +67,23 @@ std::set<std::string> differences(const TrainConfig& a, const TrainConfig& b) {
 TEST(Configs, ComparisonsDifferFromCpuOnlyWhereTheMethodRequires) {
   const TrainConfig cpu = load("cpu.yaml");
   using Keys = std::set<std::string>;
-  EXPECT_EQ(differences(cpu, load("dqn3.yaml")), (Keys{"network", "architecture.lstm_hidden"}));
-  EXPECT_EQ(differences(cpu, load("drqn-no-lstm.yaml")), (Keys{"network", "architecture.lstm_hidden"}));
-  EXPECT_EQ(differences(cpu, load("drqn-no-curriculum.yaml")), (Keys{"curriculum.enabled", "env.scenario.level"}));
+  // What cpu.yaml changed after the comparison models were trained (docs/training.md): the
+  // outlier filter's k; the comparison configs keep what their committed models were trained with.
+  Keys moved_on;
+  for (const auto& k : differences(cpu, load("dqn3.yaml"))) {
+    if (k.rfind("env.pipeline.", 0) == 0 || k.rfind("shield.", 0) == 0) moved_on.insert(k);
+  }
+  EXPECT_EQ(moved_on, (Keys{"env.pipeline.sor_k"}));
+  auto with = [&](Keys keys) {
+    keys.insert(moved_on.begin(), moved_on.end());
+    return keys;
+  };
+  EXPECT_EQ(differences(cpu, load("dqn3.yaml")), with({"network", "architecture.lstm_hidden"}));
+  EXPECT_EQ(differences(cpu, load("drqn-no-lstm.yaml")), with({"network", "architecture.lstm_hidden"}));
+  EXPECT_EQ(differences(cpu, load("drqn-no-curriculum.yaml")), with({"curriculum.enabled", "env.scenario.level"}));
   EXPECT_EQ(differences(cpu, load("drqn-2d.yaml")),
-            (Keys{"env.costmap.slice_2d", "env.costmap.slice_min_height", "env.costmap.slice_max_height"}));
-  EXPECT_EQ(differences(cpu, load("drqn-r2d2.yaml")), (Keys{"agent.stored_state", "agent.burn_in"}));
+            with({"env.costmap.slice_2d", "env.costmap.slice_min_height", "env.costmap.slice_max_height"}));
+  EXPECT_EQ(differences(cpu, load("drqn-r2d2.yaml")), with({"agent.stored_state", "agent.burn_in"}));
   // PPO: its own agent section and algorithm, no replay-ratio keys, no curriculum (the paper's
   // PPO); everything else (budget, environments, evaluations, environment) as cpu.yaml.
   Keys ppo = differences(cpu, load("ppo3.yaml"));
@@ -80,7 +91,7 @@ TEST(Configs, ComparisonsDifferFromCpuOnlyWhereTheMethodRequires) {
     const bool agent_section = it->rfind("agent.", 0) == 0 || it->rfind("ppo.", 0) == 0;
     it = agent_section ? ppo.erase(it) : std::next(it);
   }
-  EXPECT_EQ(ppo, (Keys{"algorithm", "network", "architecture.lstm_hidden", "train.updates_per_step",
+  EXPECT_EQ(ppo, with({"algorithm", "network", "architecture.lstm_hidden", "train.updates_per_step",
                        "train.learning_starts", "curriculum.enabled", "env.scenario.level"}));
 }
 
@@ -194,6 +205,57 @@ TEST(Configs, The2DSliceTravelsWithTheModel) {
   EXPECT_NO_THROW(old.checkCompatible(sim::EnvConfig{}));
   // A network built in memory is not checked.
   EXPECT_NO_THROW(ModelPolicy(rl::Network<float>(c.agent.network, 3)).checkCompatible(full));
+}
+
+// The outlier filter's settings and the shield travel with the model too: drqn-eval applies
+// the first, ModelPolicy::load switches the second on. Files without the keys keep the
+// defaults (k = 50, sigma 1, no shield).
+TEST(Configs, TheOutlierFilterAndTheShieldTravelWithTheModel) {
+  TrainConfig c = TrainConfig::load((kConfigs / "tiny.yaml").string());
+  c.env.pipeline.sor_k = 10;
+  c.env.pipeline.sor_std = 1.5;
+  c.shield.enabled = true;
+  c.shield.horizon_s = 0.6;
+  c.shield.margin_m = 0.02;
+  const fs::path dir = fs::temp_directory_path() / "drqn_test_configs_sensing";
+  fs::remove_all(dir);
+  {
+    Trainer t(c, dir.string(), false);
+    t.saveModel((dir / "model.bin").string());
+  }
+  const ModelPolicy model = ModelPolicy::load((dir / "model.bin").string());
+  EXPECT_EQ(model.info().sor_k, 10);
+  EXPECT_DOUBLE_EQ(model.info().sor_std, 1.5);
+  ASSERT_TRUE(model.shield().has_value());
+  EXPECT_DOUBLE_EQ(model.shield()->config().horizon_s, 0.6);
+  EXPECT_DOUBLE_EQ(model.shield()->config().margin_m, 0.02);
+  sim::EnvConfig env;
+  model.applySensing(env);
+  EXPECT_EQ(env.pipeline.sor_k, 10);
+  EXPECT_DOUBLE_EQ(env.pipeline.sor_std, 1.5);
+
+  const rl::Network<float> net(c.agent.network, 3);
+  rl::saveModel(net, (dir / "old.bin").string(), "agent=dqn\ncostmap.slice_2d=0\n");
+  const ModelPolicy old = ModelPolicy::load((dir / "old.bin").string());
+  EXPECT_EQ(old.info().sor_k, 50);
+  EXPECT_DOUBLE_EQ(old.info().sor_std, 1.0);
+  EXPECT_FALSE(old.shield().has_value());
+  rl::saveModel(net, (dir / "bad.bin").string(), "agent=dqn\npipeline.sor_k=2.5\n");
+  EXPECT_THROW(ModelPolicy::load((dir / "bad.bin").string()), Error);
+  rl::saveModel(net, (dir / "bad.bin").string(), "agent=dqn\nshield=1\nshield.horizon=-1\nshield.margin=0\n");
+  EXPECT_THROW(ModelPolicy::load((dir / "bad.bin").string()), Error);
+}
+
+TEST(Configs, ShieldSectionIsCheckedByKey) {
+  EXPECT_NE(message("{shield: {enabled: true, horizn: 1}}").find("horizn"), std::string::npos);
+  EXPECT_NE(message("{shield: {horizon: 0}}").find("horizon"), std::string::npos);
+  EXPECT_NE(message("{shield: {margin: -0.1}}").find("margin"), std::string::npos);
+  EXPECT_NE(message("{shield: {enabled: maybe}}").find("enabled"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, shield: {enabled: true}}").find("shield"), std::string::npos);
+  const TrainConfig c = TrainConfig::fromYaml(YAML::Load("{shield: {enabled: true, horizon: 0.6}}"));
+  EXPECT_TRUE(c.shield.enabled);
+  EXPECT_DOUBLE_EQ(c.shield.horizon_s, 0.6);
+  EXPECT_DOUBLE_EQ(c.shield.margin_m, ShieldConfig{}.margin_m);
 }
 
 }  // namespace

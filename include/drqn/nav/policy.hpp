@@ -2,11 +2,13 @@
 /// the straight-to-goal heuristic (how hard is a scenario?) and scripted action lists.
 #pragma once
 
+#include "drqn/nav/shield.hpp"
 #include "drqn/rl/network.hpp"
 #include "drqn/rl/policy.hpp"
 #include "drqn/sim/env.hpp"
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,12 +69,22 @@ struct ModelInfo {
   bool slice_2d = false;             ///< `costmap.slice_2d=1`: trained on the 2D-slice costmap
   double slice_min_height_m = 0.0;   ///< `costmap.slice_min_height`
   double slice_max_height_m = 0.0;   ///< `costmap.slice_max_height`
+  /// `pipeline.sor_k`, `pipeline.sor_std`: the outlier filter the model was trained with
+  /// (files without the keys: the defaults 50 and 1.0).
+  int sor_k = 50;
+  double sor_std = 1.0;
+  /// `shield=1` with `shield.horizon`, `shield.margin`: trained acting through the action
+  /// shield, which ModelPolicy::load then switches on.
+  ShieldConfig shield;
 };
 
 /// Reads ModelInfo from a model file's metadata text (unknown keys are ignored).
 ModelInfo modelInfoFromMetadata(const std::string& metadata);
-/// The costmap keys of ModelInfo for `costmap` as metadata lines (what drqn-train writes).
-std::string sensingMetadata(const costmap::CostmapConfig& costmap);
+/// The sensing keys of ModelInfo for `costmap` and `pipeline` as metadata lines (what
+/// drqn-train writes).
+std::string sensingMetadata(const costmap::CostmapConfig& costmap, const pointcloud::PipelineConfig& pipeline);
+/// The shield keys of ModelInfo as metadata lines (empty when the shield is off).
+std::string shieldMetadata(const ShieldConfig& shield);
 
 /// Greedy actions of a trained network on the newest costmap of each observation and the
 /// goal/velocity state; the network keeps its own frame history. Q-networks (DRQN, 3-frame or
@@ -83,16 +95,23 @@ class ModelPolicy : public Policy {
   explicit ModelPolicy(rl::Network<float> network, bool carry_state = false);
   ModelPolicy(rl::Network<float> network, const ModelInfo& info);
   /// Reads a model file (docs/model-format.md) and its metadata: acts in carry mode when the
-  /// model was trained with stored states. Throws rl's FormatError naming the file.
+  /// model was trained with stored states, through the shield when it was trained with one
+  /// (call setShield to change that once checkCompatible/applySensing know the environment).
+  /// Throws rl's FormatError naming the file.
   static ModelPolicy load(const std::string& path);
 
   /// Throws Error unless the network reads maps of the environment's costmap size, a 4-value
   /// state and 28 actions, and (models from files) the environment's costmap marks what the
   /// model was trained on: the 2D slice with the same band, or the full 3D costmap.
   void checkCompatible(const sim::EnvConfig& env) const;
-  /// Sets the environment's costmap sensing (the 2D slice) to the model's; no change when the
-  /// sensing is not known.
+  /// Sets the environment's sensing to the model's (the 2D slice, the outlier filter's k and
+  /// sigma multiplier); no change when the sensing is not known.
   void applySensing(sim::EnvConfig& env) const;
+
+  /// Acts through `shield` from now on (the best safe action, docs/shield.md); nullopt: the
+  /// network's own argmax.
+  void setShield(std::optional<ActionShield> shield) { shield_ = std::move(shield); }
+  const std::optional<ActionShield>& shield() const { return shield_; }
 
   void reset() override { policy_.reset(); }
   int act(const sim::Observation& observation) override;
@@ -104,6 +123,7 @@ class ModelPolicy : public Policy {
  private:
   rl::QPolicy policy_;
   ModelInfo info_;
+  std::optional<ActionShield> shield_;
 };
 
 /// The rl view of the newest map of an observation (borrowed pointers into it).

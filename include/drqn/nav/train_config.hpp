@@ -2,6 +2,8 @@
 /// training loop and curriculum. Every hyper-parameter lives here; nothing is hard-coded.
 #pragma once
 
+#include "drqn/nav/shield.hpp"
+
 #include "drqn/rl/dqn_agent.hpp"
 #include "drqn/rl/ppo_agent.hpp"
 #include "drqn/sim/env.hpp"
@@ -62,6 +64,9 @@ struct TrainConfig {
   PpoTrainConfig ppo;
   LoopConfig train;
   CurriculumConfig curriculum;
+  /// The action shield (docs/shield.md): the behaviour policy, the held-out evaluations and the
+  /// saved model act through it (dqn only).
+  ShieldConfig shield;
   sim::EnvConfig env;
 
   bool isPpo() const { return algorithm == "ppo"; }
@@ -72,7 +77,7 @@ struct TrainConfig {
   /// Throws Error naming the first bad key or value.
   void validate() const;
   /// Parses the file layout of data/configs/*.yaml: seed, algorithm, network, architecture,
-  /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, env {...}
+  /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, shield {...}, env {...}
   /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
   /// other algorithm throw Error naming the key ("agent.learning_rate: ...").
   static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");

@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,7 @@ class Trainer {
   std::string out_dir_;
   std::unique_ptr<rl::DqnAgent> agent_;
   std::unique_ptr<rl::PpoAgent> ppo_;
+  std::optional<ActionShield> shield_;  ///< config_.shield, when enabled
   std::vector<std::unique_ptr<EnvSlot>> slots_;
   std::int64_t env_steps_ = 0;
   double update_debt_ = 0.0;
