@@ -5,7 +5,8 @@
 #   5e-4 (smaller batches, noisier gradients), 3-step returns, rewards scaled by 0.01 for the
 #   Huber loss (the paper's ±500 terms would sit deep in its linear part), target copy every
 #   250 updates, ε decayed over 60k steps (the curriculum judges exploring episodes), a
-#   wall-time budget.
+#   wall-time budget, and the outlier filter's k = 10 for the simulated 80×60 camera (k = 50
+#   removes thin table-top edges there and keeps isolated speckles).
 seed: 0
 network: drqn
 architecture:
