@@ -207,7 +207,9 @@ int ModelPolicy::act(const sim::Observation& observation) {
   const rl::Frame f = newestFrame(observation, c.map_height, c.map_width);
   const int greedy = policy_.act(f);
   if (!shield_) return greedy;
-  return ActionShield::best(policy_.qValues().data(), shield_->unsafe(f.map));
+  const std::uint32_t unsafe = shield_->unsafe(f.map);
+  if (!(unsafe & (1u << greedy))) return greedy;
+  return ActionShield::best(policy_.qValues().data(), unsafe);
 }
 
 std::unique_ptr<Policy> ModelPolicy::clone() const {

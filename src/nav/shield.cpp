@@ -65,7 +65,6 @@ ActionShield::ActionShield(const ShieldConfig& config, const costmap::CostmapCon
     throw Error("shield: robot radius " + std::to_string(robot_radius_m) + " must be finite and >= 0");
   }
   const int n = costmap.cells();
-  cells_per_side_ = n;
   const double res = costmap.resolution_m;
   const double half = 0.5 * res;
   const double R = robot_radius_m + config_.margin_m;

@@ -49,7 +49,6 @@ class ActionShield {
 
  private:
   ShieldConfig config_;
-  int cells_per_side_ = 0;
   std::array<std::vector<std::uint32_t>, 28> cells_;
 };
 
