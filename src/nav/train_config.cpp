@@ -46,6 +46,12 @@ rl::NetworkConfig networkPreset(const std::string& name) {
   throw Error("network: unknown preset '" + name + "' (drqn, dqn3, dqn1, ppo3, ppo1)");
 }
 
+bool TrainConfig::mixesFamilies(int level) const {
+  if (!(train.office_share + train.coffee_share > 0)) return false;
+  if (!train.mix_after_curriculum || !curriculum.enabled) return true;
+  return level >= env.scenario.random.finalLevel();
+}
+
 rl::PpoConfig TrainConfig::ppoAgent() const {
   rl::PpoConfig p = ppo.agent;
   p.horizon = ppo.rollout_steps * train.num_envs;
@@ -116,6 +122,19 @@ void TrainConfig::validate() const {
     if (!(t.office_share + t.coffee_share < 1)) {
       bad("train.coffee_share", "train.office_share + train.coffee_share must be below 1 (the random family's share)");
     }
+  }
+  if (t.mix_after_curriculum && !(t.office_share + t.coffee_share > 0)) {
+    bad("train.mix_after_curriculum", "needs train.office_share or train.coffee_share above 0");
+  }
+  for (std::size_t i = 0; i < t.eval_families.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (t.eval_families[i] == t.eval_families[j]) {
+        bad("train.eval_families", std::string("lists '") + sim::toString(t.eval_families[i]) + "' twice");
+      }
+    }
+  }
+  if (!t.eval_families.empty() && env.scenario.fixed) {
+    bad("train.eval_families", "env.scenario is a fixed layout; the held-out evaluations use it alone");
   }
   const auto& c = curriculum;
   if (c.window < 1) bad("curriculum.window", "must be >= 1");
@@ -244,7 +263,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   }
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
                          "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
-                         "max_wall_s", "office_share", "coffee_share"});
+                         "max_wall_s", "office_share", "coffee_share", "mix_after_curriculum", "eval_families"});
   read(t, "train", "total_env_steps", c.train.total_env_steps);
   read(t, "train", "num_envs", c.train.num_envs);
   read(t, "train", "threads", c.train.threads);
@@ -259,6 +278,18 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(t, "train", "max_wall_s", c.train.max_wall_s);
   read(t, "train", "office_share", c.train.office_share);
   read(t, "train", "coffee_share", c.train.coffee_share);
+  read(t, "train", "mix_after_curriculum", c.train.mix_after_curriculum);
+  if (t && t["eval_families"]) {
+    const YAML::Node f = t["eval_families"];
+    if (!f.IsSequence()) bad("train.eval_families", "expected a list of families (random, office, coffee)" + where(f));
+    for (const auto& item : f) {
+      try {
+        c.train.eval_families.push_back(sim::parseFamily(item.as<std::string>()));
+      } catch (const std::exception& e) {
+        bad("train.eval_families", e.what() + where(item));
+      }
+    }
+  }
 
   const YAML::Node cu = root["curriculum"];
   checkKeys(cu, "curriculum", {"enabled", "start_level", "window", "threshold"});
@@ -362,6 +393,12 @@ YAML::Node TrainConfig::toYaml() const {
   t["max_wall_s"] = train.max_wall_s;
   t["office_share"] = train.office_share;
   t["coffee_share"] = train.coffee_share;
+  t["mix_after_curriculum"] = train.mix_after_curriculum;
+  if (!train.eval_families.empty()) {
+    YAML::Node f(YAML::NodeType::Sequence);
+    for (auto family : train.eval_families) f.push_back(sim::toString(family));
+    t["eval_families"] = f;
+  }
   root["train"] = t;
   YAML::Node cu;
   cu["enabled"] = curriculum.enabled;

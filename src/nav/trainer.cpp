@@ -186,7 +186,9 @@ void Trainer::startEpisode(EnvSlot& s) {
   s.level = level_;
   s.env.setLevel(level_);
   const std::uint64_t seed = sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode);
-  const sim::Family f = trainingFamily(seed, config_.train.office_share, config_.train.coffee_share);
+  const sim::Family f = config_.mixesFamilies(level_)
+                            ? trainingFamily(seed, config_.train.office_share, config_.train.coffee_share)
+                            : sim::Family::Random;
   s.mixed = f != sim::Family::Random;
   if (s.mixed) {
     s.obs = s.env.reset(sim::generate(f, seed, 0, config_.env.scenario.random), seed);
@@ -364,10 +366,18 @@ void Trainer::ppoUpdate() {
 }
 
 void Trainer::evaluate() {
-  sim::EnvConfig env = config_.env;
-  if (env.scenario.family == sim::Family::Random && !env.scenario.fixed) {
-    env.scenario.level = config_.train.eval_level >= 0 ? config_.train.eval_level
-                                                       : env.scenario.random.finalLevel();
+  std::vector<sim::EnvConfig> envs;
+  const std::vector<sim::Family> families =
+      config_.train.eval_families.empty() ? std::vector<sim::Family>{config_.env.scenario.family}
+                                          : config_.train.eval_families;
+  for (const sim::Family family : families) {
+    sim::EnvConfig env = config_.env;
+    env.scenario.family = family;
+    if (env.scenario.family == sim::Family::Random && !env.scenario.fixed) {
+      env.scenario.level = config_.train.eval_level >= 0 ? config_.train.eval_level
+                                                         : env.scenario.random.finalLevel();
+    }
+    envs.push_back(env);
   }
   rl::Network<float> copy(config_.networkConfig(), 0);
   copy.copyParametersFrom(network());
@@ -381,7 +391,11 @@ void Trainer::evaluate() {
   opt.first_seed = config_.train.eval_seed;
   opt.threads = config_.train.threads;
   rl::setThreads(1);
-  const auto results = runEpisodes(env, policy, opt);
+  std::vector<EpisodeResult> results;
+  for (const auto& env : envs) {
+    auto r = runEpisodes(env, policy, opt);
+    results.insert(results.end(), std::make_move_iterator(r.begin()), std::make_move_iterator(r.end()));
+  }
   EvalLog e;
   e.env_steps = env_steps_;
   e.updates = updates();

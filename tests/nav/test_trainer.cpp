@@ -62,6 +62,36 @@ TEST(TrainConfig, BadValuesNameTheKey) {
   EXPECT_NE(message("{train: {office_share: 0.2}, env: {scenario: {family: office}}}").find("train.office_share"),
             std::string::npos);
   EXPECT_EQ(message("{train: {office_share: 0.2, coffee_share: 0.3}}"), "no error");
+  EXPECT_NE(message("{train: {mix_after_curriculum: true}}").find("train.mix_after_curriculum"), std::string::npos);
+  EXPECT_NE(message("{train: {eval_families: [random, random]}}").find("twice"), std::string::npos);
+  EXPECT_NE(message("{train: {eval_families: [random, kitchen]}}").find("train.eval_families"), std::string::npos);
+  EXPECT_NE(message("{train: {eval_families: office}}").find("train.eval_families"), std::string::npos);
+  EXPECT_EQ(message("{train: {office_share: 0.2, mix_after_curriculum: true, eval_families: [coffee, office]}}"),
+            "no error");
+}
+
+TEST(TrainConfig, MixingAfterTheCurriculumWaitsForTheFinalLevel) {
+  TrainConfig c = TrainConfig::fromYaml(YAML::Load("{train: {office_share: 0.25, coffee_share: 0.25}}"));
+  const int last = c.env.scenario.random.finalLevel();
+  ASSERT_GT(last, 0);
+  EXPECT_TRUE(c.mixesFamilies(0));
+  c.train.mix_after_curriculum = true;
+  EXPECT_FALSE(c.mixesFamilies(0));
+  EXPECT_FALSE(c.mixesFamilies(last - 1));
+  EXPECT_TRUE(c.mixesFamilies(last));
+  c.curriculum.enabled = false;  // no curriculum: mixed from the start
+  EXPECT_TRUE(c.mixesFamilies(0));
+  c.train.office_share = c.train.coffee_share = 0.0;
+  EXPECT_FALSE(c.mixesFamilies(last));
+  // The resolved configuration keeps both settings.
+  const TrainConfig r = TrainConfig::fromYaml(YAML::Load(
+      YAML::Dump(TrainConfig::fromYaml(YAML::Load("{train: {office_share: 0.3, mix_after_curriculum: true, "
+                                                  "eval_families: [random, coffee]}}"))
+                     .toYaml())));
+  EXPECT_TRUE(r.train.mix_after_curriculum);
+  ASSERT_EQ(r.train.eval_families.size(), 2u);
+  EXPECT_EQ(r.train.eval_families[0], sim::Family::Random);
+  EXPECT_EQ(r.train.eval_families[1], sim::Family::Coffee);
 }
 
 TEST(TrainConfig, FamilySharesSplitTheTrainingEpisodes) {
@@ -76,6 +106,30 @@ TEST(TrainConfig, FamilySharesSplitTheTrainingEpisodes) {
   }
   EXPECT_NEAR(office / static_cast<double>(n), 0.2, 0.015);
   EXPECT_NEAR(coffee / static_cast<double>(n), 0.3, 0.015);
+}
+
+TEST(Trainer, HeldOutEvaluationsPoolTheListedFamilies) {
+  TrainConfig c = tinyConfig();
+  c.train.total_env_steps = 8;
+  c.train.eval_every = 8;
+  c.train.eval_episodes = 2;
+  c.train.eval_families = {sim::Family::Random, sim::Family::Office, sim::Family::Coffee};
+  const fs::path dir = freshDir("eval_families");
+  {
+    Trainer t(c, dir.string(), false);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+  }
+  std::istringstream eval(bytesOf(dir / "eval.csv"));
+  std::string header, row;
+  std::getline(eval, header);
+  ASSERT_TRUE(std::getline(eval, row));
+  std::vector<std::string> cells;
+  std::stringstream ss(row);
+  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  ASSERT_GE(cells.size(), 4u);
+  EXPECT_EQ(header.substr(0, header.find(",success_rate")), "env_steps,updates,level,episodes");
+  EXPECT_EQ(cells[3], "6");  // 2 episodes of each of the three families
 }
 
 TEST(Trainer, RefusesToOverwriteARun) {

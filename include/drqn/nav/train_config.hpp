@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace drqn::nav {
 
@@ -34,6 +35,12 @@ struct LoopConfig {
   /// alone count for the curriculum). Their seeds come from the training stream, never 0…199.
   double office_share = 0.0;
   double coffee_share = 0.0;
+  /// The shares apply only once the curriculum has reached the random family's final level
+  /// (from the start when the curriculum is off), so that they do not slow the curriculum.
+  bool mix_after_curriculum = false;
+  /// Families of the held-out evaluations, eval_episodes each, pooled into one row of
+  /// eval.csv (the best model is judged on all of them); empty: env.scenario's family alone.
+  std::vector<sim::Family> eval_families;
 };
 
 /// Curriculum over the random family's levels: level up when the success rate over the last
@@ -76,6 +83,9 @@ struct TrainConfig {
   rl::PpoConfig ppoAgent() const;
   /// Throws Error naming the first bad key or value.
   void validate() const;
+  /// Whether training episodes are drawn from the other families at curriculum level `level`
+  /// (train.office_share / coffee_share, gated by train.mix_after_curriculum).
+  bool mixesFamilies(int level) const;
   /// Parses the file layout of data/configs/*.yaml: seed, algorithm, network, architecture,
   /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, shield {...}, env {...}
   /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
