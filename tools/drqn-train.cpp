@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
                "evaluation) and checkpoint.bin (+ trainer_state.yaml) for --resume. Ctrl-C writes a\n"
                "checkpoint before it stops."};
   app.set_version_flag("--version", DRQN_VERSION_STRING);
-  std::string config_path, out_dir;
+  std::string config_path, out_dir, init_model;
   bool resume = false, no_curriculum = false, quiet = false;
   std::uint64_t seed = 0;
   int threads = 0;
@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--max-wall-s", max_wall_s, "override train.max_wall_s (seconds of this invocation; 0: no limit)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--init", init_model, "override train.init_model: start the networks from this model file (fine-tuning)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--no-curriculum", no_curriculum, "train on the final level from the start (ablation)");
   app.add_flag("--quiet", quiet, "no progress output");
   try {
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
     if (threads > 0) config.train.threads = threads;
     if (total_steps > 0) config.train.total_env_steps = total_steps;
     if (max_wall_s >= 0) config.train.max_wall_s = max_wall_s;
+    if (!init_model.empty()) config.train.init_model = init_model;
     if (no_curriculum) {
       config.curriculum.enabled = false;
       config.env.scenario.level = config.env.scenario.random.finalLevel();

@@ -123,6 +123,7 @@ void TrainConfig::validate() const {
       bad("train.coffee_share", "train.office_share + train.coffee_share must be below 1 (the random family's share)");
     }
   }
+  if (!t.init_model.empty() && isPpo()) bad("train.init_model", "fine-tuning needs algorithm dqn");
   if (t.mix_after_curriculum && !(t.office_share + t.coffee_share > 0)) {
     bad("train.mix_after_curriculum", "needs train.office_share or train.coffee_share above 0");
   }
@@ -263,7 +264,8 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   }
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
                          "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
-                         "max_wall_s", "office_share", "coffee_share", "mix_after_curriculum", "eval_families"});
+                         "max_wall_s", "office_share", "coffee_share", "mix_after_curriculum", "eval_families",
+                         "init_model"});
   read(t, "train", "total_env_steps", c.train.total_env_steps);
   read(t, "train", "num_envs", c.train.num_envs);
   read(t, "train", "threads", c.train.threads);
@@ -279,6 +281,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(t, "train", "office_share", c.train.office_share);
   read(t, "train", "coffee_share", c.train.coffee_share);
   read(t, "train", "mix_after_curriculum", c.train.mix_after_curriculum);
+  read(t, "train", "init_model", c.train.init_model);
   if (t && t["eval_families"]) {
     const YAML::Node f = t["eval_families"];
     if (!f.IsSequence()) bad("train.eval_families", "expected a list of families (random, office, coffee)" + where(f));
@@ -394,6 +397,7 @@ YAML::Node TrainConfig::toYaml() const {
   t["office_share"] = train.office_share;
   t["coffee_share"] = train.coffee_share;
   t["mix_after_curriculum"] = train.mix_after_curriculum;
+  if (!train.init_model.empty()) t["init_model"] = train.init_model;
   if (!train.eval_families.empty()) {
     YAML::Node f(YAML::NodeType::Sequence);
     for (auto family : train.eval_families) f.push_back(sim::toString(family));

@@ -150,6 +150,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   if (resume) {
     restoreCheckpoint();
   } else {
+    if (!config_.train.init_model.empty()) initFromModel(config_.train.init_model);
     std::ofstream(dir / "config.yaml") << "# Resolved configuration of this run (drqn-train).\n"
                                         << YAML::Dump(config_.toYaml()) << "\n";
     for (auto& s : slots_) startEpisode(*s);
@@ -157,6 +158,37 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
 }
 
 Trainer::~Trainer() = default;
+
+void Trainer::initFromModel(const std::string& path) {
+  const std::string key = "train.init_model: " + path;
+  ModelPolicy model = [&] {
+    try {
+      return ModelPolicy::load(path);
+    } catch (const std::exception& e) {
+      throw Error(key + ": " + e.what());
+    }
+  }();
+  const ModelInfo& info = model.info();
+  if (info.agent != "dqn" || info.stored_state != config_.agent.stored_state) {
+    throw Error(key + ": a " + info.agent + (info.stored_state ? " (stored-state)" : "") +
+                " model; this run trains a " + (config_.agent.stored_state ? "stored-state " : "") + "dqn");
+  }
+  try {
+    model.checkCompatible(config_.env);
+  } catch (const std::exception& e) {
+    throw Error(key + ": " + e.what());
+  }
+  if (info.sor_k != config_.env.pipeline.sor_k || info.sor_std != config_.env.pipeline.sor_std) {
+    throw Error(key + ": trained with the outlier filter at k = " + std::to_string(info.sor_k) +
+                ", this run's env.pipeline.sor_k is " + std::to_string(config_.env.pipeline.sor_k) +
+                " (or sor_std differs)");
+  }
+  try {
+    agent_->initParameters(model.qPolicy().network());
+  } catch (const std::exception&) {
+    throw Error(key + ": its architecture is not the configuration's (network, architecture)");
+  }
+}
 
 const rl::DqnAgent& Trainer::agent() const {
   if (!agent_) throw Error("Trainer::agent: a PPO run has no DQN agent (use network())");
@@ -171,6 +203,7 @@ void Trainer::saveModel(const std::string& path) const {
   std::ostringstream meta;
   meta << "agent=" << (ppo_ ? "ppo" : "dqn") << "\nupdates=" << updates() << "\nenv_steps=" << env_steps_
        << "\nstored_state=" << (!ppo_ && config_.agent.stored_state ? 1 : 0) << "\n"
+       << (config_.train.init_model.empty() ? "" : "init_model=" + config_.train.init_model + "\n")
        << sensingMetadata(config_.env.costmap, config_.env.pipeline) << shieldMetadata(config_.shield);
   rl::saveModel(network(), path, meta.str());
 }

@@ -190,6 +190,11 @@ UpdateStats DqnAgent::update() {
   return st;
 }
 
+void DqnAgent::initParameters(const Network<float>& net) {
+  online_.copyParametersFrom(net);
+  target_.copyParametersFrom(net);
+}
+
 void DqnAgent::saveModel(const std::string& path) const {
   std::ostringstream meta;
   meta << "agent=dqn\nupdates=" << updates_ << "\nenv_steps=" << env_steps_ << "\nstored_state=" << (config_.stored_state ? 1 : 0) << "\n";

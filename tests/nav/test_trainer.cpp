@@ -208,6 +208,48 @@ TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
   }
 }
 
+// Fine-tuning: the networks start from the model file's weights, and a model that does not
+// fit the run is refused with the key and the file named.
+TEST(Trainer, InitModelStartsTheNetworksFromItsWeights) {
+  TrainConfig c = tinyConfig();
+  c.train.total_env_steps = 8;
+  c.train.eval_every = 0;
+  const fs::path dir = freshDir("init");
+  fs::create_directories(dir);
+  const std::string model = (dir / "start.bin").string();
+  const rl::Network<float> start(c.agent.network, 12345);
+  rl::saveModel(start, model, "agent=dqn\n" + sensingMetadata(c.env.costmap, c.env.pipeline));
+  c.train.init_model = model;
+  {
+    Trainer t(c, (dir / "run").string(), false);
+    const auto a = t.agent().online().parameters();
+    const auto b = start.parameters();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(a[i]->value == b[i]->value) << "parameter " << i;
+    const auto fresh = rl::Network<float>(c.agent.network, c.seed).parameters();
+    EXPECT_FALSE(fresh[0]->value == a[0]->value);  // not the seed's initialisation
+  }
+  auto message = [&](const TrainConfig& cfg, const std::string& name) {
+    try {
+      Trainer t(cfg, (dir / name).string(), false);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  TrainConfig other = c;
+  other.agent.network.lstm_hidden = 32;
+  const std::string arch = message(other, "arch");
+  EXPECT_NE(arch.find("train.init_model: " + model), std::string::npos) << arch;
+  EXPECT_NE(arch.find("architecture"), std::string::npos) << arch;
+  TrainConfig filter = c;
+  filter.env.pipeline.sor_k = 20;
+  EXPECT_NE(message(filter, "sor").find("k = " + std::to_string(c.env.pipeline.sor_k)), std::string::npos);
+  TrainConfig missing = c;
+  missing.train.init_model = (dir / "none.bin").string();
+  EXPECT_NE(message(missing, "missing").find("train.init_model"), std::string::npos);
+}
+
 // Seconds of training on the easiest level lift the held-out success rate well above the
 // untrained network's, on the same held-out episodes.
 TEST(Trainer, ShortRunImprovesHeldOutSuccess) {

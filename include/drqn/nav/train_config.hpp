@@ -41,6 +41,10 @@ struct LoopConfig {
   /// Families of the held-out evaluations, eval_episodes each, pooled into one row of
   /// eval.csv (the best model is judged on all of them); empty: env.scenario's family alone.
   std::vector<sim::Family> eval_families;
+  /// A model file (docs/model-format.md) whose weights start the online and target networks
+  /// (fine-tuning; dqn only; the path as given, relative to the working directory); empty:
+  /// the networks start from the seed. A resumed run continues from its checkpoint instead.
+  std::string init_model;
 };
 
 /// Curriculum over the random family's levels: level up when the success rate over the last

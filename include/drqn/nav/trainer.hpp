@@ -97,6 +97,7 @@ class Trainer {
   void evaluate();
   void writeCheckpoint();
   void restoreCheckpoint();
+  void initFromModel(const std::string& path);
   void writeSlotState(const std::string& path) const;
   void readSlotState(const std::string& path);
   void appendLogs();

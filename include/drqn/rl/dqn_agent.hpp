@@ -91,6 +91,9 @@ class DqnAgent {
   static void targets(const Matrix<float>& q_online_next, const Matrix<float>& q_target_next,
                       const std::vector<TransitionRef>& batch, double gamma, bool double_q, Vector<float>& y);
 
+  /// Starts the online and target networks from `net`'s parameters (fine-tuning); throws
+  /// ConfigError when its architecture is not this agent's.
+  void initParameters(const Network<float>& net);
   /// Writes the online network as a model file.
   void saveModel(const std::string& path) const;
   /// Writes networks, optimizer state, counters, generator states and (optionally) the replay.
