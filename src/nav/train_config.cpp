@@ -282,6 +282,11 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(t, "train", "coffee_share", c.train.coffee_share);
   read(t, "train", "mix_after_curriculum", c.train.mix_after_curriculum);
   read(t, "train", "init_model", c.train.init_model);
+  if (!c.train.init_model.empty() && c.train.init_model[0] != '/') {  // relative to the file's folder
+    c.train.init_model = std::filesystem::absolute(std::filesystem::path(base_dir) / c.train.init_model)
+                             .lexically_normal()
+                             .string();
+  }
   if (t && t["eval_families"]) {
     const YAML::Node f = t["eval_families"];
     if (!f.IsSequence()) bad("train.eval_families", "expected a list of families (random, office, coffee)" + where(f));

@@ -208,6 +208,21 @@ TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
   }
 }
 
+TEST(TrainConfig, InitModelIsTakenFromTheConfigurationsFolder) {
+  EXPECT_EQ(TrainConfig::fromYaml(YAML::Load("{train: {init_model: ../models/m.bin}}"), "/srv/drqn/configs")
+                .train.init_model,
+            "/srv/drqn/models/m.bin");
+  EXPECT_EQ(TrainConfig::fromYaml(YAML::Load("{train: {init_model: /abs/m.bin}}"), "/srv").train.init_model,
+            "/abs/m.bin");
+  std::string ppo = "no error";
+  try {
+    TrainConfig::fromYaml(YAML::Load("{algorithm: ppo, network: ppo3, train: {init_model: m.bin}}"));
+  } catch (const Error& e) {
+    ppo = e.what();
+  }
+  EXPECT_NE(ppo.find("train.init_model"), std::string::npos) << ppo;
+}
+
 // Fine-tuning: the networks start from the model file's weights, and a model that does not
 // fit the run is refused with the key and the file named.
 TEST(Trainer, InitModelStartsTheNetworksFromItsWeights) {

@@ -42,7 +42,8 @@ struct LoopConfig {
   /// eval.csv (the best model is judged on all of them); empty: env.scenario's family alone.
   std::vector<sim::Family> eval_families;
   /// A model file (docs/model-format.md) whose weights start the online and target networks
-  /// (fine-tuning; dqn only; the path as given, relative to the working directory); empty:
+  /// (fine-tuning; dqn only; a relative path is taken from the configuration file's folder,
+  /// like env.scenario.file, and resolved to an absolute one); empty:
   /// the networks start from the seed. A resumed run continues from its checkpoint instead.
   std::string init_model;
 };
