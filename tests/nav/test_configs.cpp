@@ -33,7 +33,7 @@ TEST(Configs, EveryFileParsesAndValidates) {
     EXPECT_EQ(YAML::Dump(again.toYaml()), YAML::Dump(c.toYaml()));
     ++n;
   }
-  EXPECT_GE(n, 9);  // cpu, paper, tiny and the six comparison configs
+  EXPECT_GE(n, 10);  // cpu, cpu-finetune, paper, tiny and the six comparison configs
 }
 
 // The resolved configuration as flat "section.key: value" lines.
@@ -93,6 +93,20 @@ TEST(Configs, ComparisonsDifferFromCpuOnlyWhereTheMethodRequires) {
   }
   EXPECT_EQ(ppo, with({"algorithm", "network", "architecture.lstm_hidden", "train.updates_per_step",
                        "train.learning_starts", "curriculum.enabled", "env.scenario.level"}));
+}
+
+// The fine-tuning of the shipped model (cpu-finetune.yaml) changes only what its header lists,
+// and starts from the model cpu.yaml trained.
+TEST(Configs, FineTuningDiffersFromCpuOnlyWhereItSays) {
+  const TrainConfig cpu = load("cpu.yaml"), ft = load("cpu-finetune.yaml");
+  EXPECT_EQ(differences(cpu, ft),
+            (std::set<std::string>{"agent.epsilon_start", "train.updates_per_step", "train.eval_every",
+                                   "train.checkpoint_every", "train.max_wall_s", "train.office_share",
+                                   "train.coffee_share", "train.eval_families", "train.init_model",
+                                   "curriculum.start_level"}));
+  EXPECT_EQ(ft.curriculum.start_level, ft.env.scenario.random.finalLevel());
+  EXPECT_DOUBLE_EQ(ft.agent.epsilon_start, cpu.agent.epsilon_end);
+  EXPECT_EQ(fs::path(ft.train.init_model), (kConfigs / "../models/drqn-base.bin").lexically_normal());
 }
 
 TEST(Configs, ComparisonNetworksAreTheMethods) {
