@@ -17,8 +17,10 @@ function(drqn_sanitize target)
     # what the (uninstrumented) PCL libraries allocate for the same Eigen-allocated point
     # vectors, and vice versa. Keep Eigen on plain malloc/free, as in every other build.
     target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+    # -O1 and line tables only (after the build type's flags, so they win): ASan's recommended
+    # level, and under half the compile time of -O2 -g on most files; reports still name lines.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
+                                             -fno-sanitize-recover=undefined -O1 -g1)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()

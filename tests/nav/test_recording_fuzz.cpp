@@ -86,7 +86,7 @@ class Mutator {
 std::string validPoses() {
   std::string s = "frame,stamp_s,file,odom_stamp_s,x_m,y_m,yaw_rad,v_mps,w_radps\n";
   for (int i = 0; i < 12; ++i) {
-    char line[160];
+    char line[192];  // the longest line the format can give is 170 bytes
     std::snprintf(line, sizeof line, "%d,%.17g,frames/%06d.pcd,%.17g,%.17g,%.17g,%.17g,0.4,-0.3\n", i, 0.2 * i, i,
                   0.2 * i, 0.1 * i, -0.05 * i, 0.3 - 0.06 * i);
     s += line;
