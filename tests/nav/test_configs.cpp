@@ -33,7 +33,7 @@ TEST(Configs, EveryFileParsesAndValidates) {
     EXPECT_EQ(YAML::Dump(again.toYaml()), YAML::Dump(c.toYaml()));
     ++n;
   }
-  EXPECT_GE(n, 10);  // cpu, cpu-finetune, paper, tiny and the six comparison configs
+  EXPECT_GE(n, 11);  // cpu, the two fine-tuning stages, paper, tiny and the six comparison configs
 }
 
 // The resolved configuration as flat "section.key: value" lines.
@@ -107,6 +107,20 @@ TEST(Configs, FineTuningDiffersFromCpuOnlyWhereItSays) {
   EXPECT_EQ(ft.curriculum.start_level, ft.env.scenario.random.finalLevel());
   EXPECT_DOUBLE_EQ(ft.agent.epsilon_start, cpu.agent.epsilon_end);
   EXPECT_EQ(fs::path(ft.train.init_model), (kConfigs / "../models/drqn-base.bin").lexically_normal());
+}
+
+// The second fine-tuning stage (cpu-finetune2.yaml, the shipped model) changes only what its
+// header lists, and starts from the first stage's model.
+TEST(Configs, SecondFineTuningDiffersFromTheFirstOnlyWhereItSays) {
+  const TrainConfig ft = load("cpu-finetune.yaml"), ft2 = load("cpu-finetune2.yaml");
+  EXPECT_EQ(differences(ft, ft2),
+            (std::set<std::string>{"seed", "agent.learning_rate", "agent.epsilon_start", "agent.epsilon_end",
+                                   "train.office_share", "train.max_wall_s", "train.init_model"}));
+  EXPECT_DOUBLE_EQ(ft2.agent.optimizer.learning_rate, 2.0e-4);
+  EXPECT_DOUBLE_EQ(ft2.agent.epsilon_start, 0.05);
+  EXPECT_DOUBLE_EQ(ft2.train.office_share, 0.45);
+  EXPECT_DOUBLE_EQ(ft2.train.coffee_share, 0.3);
+  EXPECT_EQ(fs::path(ft2.train.init_model), (kConfigs / "../models/drqn-ft1.bin").lexically_normal());
 }
 
 TEST(Configs, ComparisonNetworksAreTheMethods) {
