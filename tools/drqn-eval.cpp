@@ -2,6 +2,7 @@
 // random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/waypoint.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/version.hpp"
 
@@ -52,8 +53,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool no_noise = false, quiet = false, shield = false, no_shield = false;
+  bool no_noise = false, quiet = false, shield = false, no_shield = false, waypoints = false;
   nav::ShieldConfig shield_config;
+  nav::WaypointConfig waypoint_config;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
@@ -85,6 +87,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--shield-margin", shield_config.margin_m, "shield: clearance added to the robot radius, m")
       ->capture_default_str();
+  app.add_flag("--waypoints", waypoints, "steer the policy toward waypoints of a grid planner on its own costmap "
+               "(docs/waypoints.md)");
+  app.add_option("--waypoint-lookahead", waypoint_config.lookahead_m, "waypoints: distance along the path, m")
+      ->capture_default_str();
+  app.add_option("--waypoint-unknown-cost", waypoint_config.unknown_cost,
+                 "waypoints: extra cost per metre through UNKNOWN cells")
+      ->capture_default_str();
+  app.add_option("--waypoint-inflation", waypoint_config.inflation_m,
+                 "waypoints: cells nearer than this to an obstacle are blocked, m")
+      ->capture_default_str();
+  app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
+               "waypoints: plan on the newest costmap alone instead of the episode's map");
   app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
   app.add_flag("--quiet", quiet, "no progress line");
   try {
@@ -131,6 +145,8 @@ int main(int argc, char** argv) {
       }
       policy = std::move(model);
     }
+    const auto* model_policy = dynamic_cast<const nav::ModelPolicy*>(policy.get());
+    if (waypoints) policy = std::make_unique<nav::WaypointPolicy>(std::move(policy), waypoint_config, base.costmap);
 
     std::vector<Target> targets;
     for (const auto& s : scenarios) {
@@ -149,7 +165,7 @@ int main(int argc, char** argv) {
           t.label = fs::path(name).stem().string();
         }
         t.env.validate();
-        if (auto* m = dynamic_cast<nav::ModelPolicy*>(policy.get())) m->checkCompatible(t.env);
+        if (model_policy) model_policy->checkCompatible(t.env);
         targets.push_back(std::move(t));
       }
     }
@@ -217,7 +233,10 @@ int main(int argc, char** argv) {
     if (shield && policy_name == "model")
       std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
                     shield_config.margin_m);
-    std::cout << "policy: " << policy_text << shield_text
+    char waypoint_text[96] = "";
+    if (waypoints)
+      std::snprintf(waypoint_text, sizeof waypoint_text, " (waypoints: lookahead %g m)", waypoint_config.lookahead_m);
+    std::cout << "policy: " << policy_text << shield_text << waypoint_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);

@@ -1,0 +1,123 @@
+/// @file waypoint.hpp  A grid planner on the local costmap that turns a far goal into a near
+/// waypoint along a collision-free path, and a policy wrapper that steers any policy by it
+/// (the global-planner / local-controller split of ROS navigation, on the robot's own map).
+#pragma once
+
+#include "drqn/costmap/types.hpp"
+#include "drqn/nav/policy.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace drqn::nav {
+
+/// Parameters of WaypointPlanner (docs/waypoints.md).
+struct WaypointConfig {
+  /// Cells whose centre is nearer than this to an OBSTACLE cell's centre are blocked for the
+  /// robot's centre (the robot radius plus a margin), m.
+  double inflation_m = 0.20;
+  /// Beyond inflation_m, a cost that falls linearly to 0 at inflation_m + clearance_m keeps the
+  /// path in the middle of passages (ROS's inflation layer), m.
+  double clearance_m = 0.30;
+  double clearance_cost = 2.0;  ///< extra cost per metre at the inflation edge (scaled linearly)
+  double unknown_cost = 0.3;    ///< extra cost per metre through UNKNOWN cells (0: optimistic)
+  /// Crossing a blocked cell costs this per metre instead of being forbidden, so a path
+  /// always exists (out of a tight spot, or through a gap the map closed with noise).
+  double blocked_cost = 50.0;
+  double lookahead_m = 1.0;  ///< arc length along the path to the waypoint, m
+  /// Plan on a map of the whole episode (WaypointPolicy): each costmap's known cells are
+  /// written into a goal-centred grid of world_size_m, placed by the heading integrated from
+  /// the observed angular velocity and the goal's observed position. false: plan on the
+  /// newest costmap alone, which forgets what left its 6 m window.
+  bool memory = true;
+  double world_size_m = 20.0;  ///< side of the episode map, m
+  double period_s = 0.2;       ///< control period, for the heading integration, s
+  /// Throws Error naming the field out of its domain.
+  void validate() const;
+};
+
+/// The result of one plan.
+struct WaypointPlan {
+  double x_m = 0.0, y_m = 0.0;  ///< the waypoint in the robot frame (x ahead, y left)
+  double path_length_m = 0.0;   ///< length of the path to the goal (through the map's border and
+                                ///< then straight on when the goal lies outside the map)
+  double cost = 0.0;            ///< the path's cost on the grid (to the end cell, plus the
+                                ///< straight-line rest beyond the border)
+  /// The waypoint is the goal itself: it lies within lookahead_m along the path, or the
+  /// straight line to it keeps out of every obstacle's inflation and clearance bands.
+  bool goal_reached = false;
+  std::vector<std::array<double, 2>> path;  ///< cell centres from the robot to the goal (or the border)
+};
+
+/// A* over an 8-connected square grid in the costmap's encoding and orientation (DESIGN.md:
+/// cell (r, c) has its centre at x = S/2 − res·(r + ½), y = S/2 − res·(c + ½) for a side S)
+/// from a start point to a goal point. A goal outside the grid is reached through a border
+/// cell at the straight-line distance from it (the unseen world counts as free). FOOTPRINT
+/// and FREE cells cost their length, UNKNOWN cells unknown_cost more per metre, OBSTACLE
+/// cells and those within inflation_m of one blocked_cost more, those within the clearance
+/// band the linearly falling clearance cost more (the largest obstacle term counts, then
+/// UNKNOWN's is added). A step between neighbouring cells i, j costs its length times
+/// 1 + (extra_i + extra_j)/2. Deterministic.
+class WaypointPlanner {
+ public:
+  /// A grid of cells x cells at resolution_m. Throws Error for a bad config or grid.
+  WaypointPlanner(const WaypointConfig& config, int cells, double resolution_m);
+  /// Plans on `map` (cells² uint8, row-major) from (start_x, start_y) to (goal_x, goal_y), all
+  /// in the grid's frame; the plan's waypoint and path are in that frame too.
+  WaypointPlan plan(const std::uint8_t* map, double start_x, double start_y, double goal_x, double goal_y);
+  const WaypointConfig& config() const { return config_; }
+  int cells() const { return cells_; }
+  double resolution() const { return resolution_m_; }
+
+ private:
+  WaypointConfig config_;
+  int cells_ = 60;
+  double resolution_m_ = 0.1;
+  std::vector<float> cell_cost_;  // extra cost per metre of each cell
+  std::vector<std::uint8_t> near_obstacle_;  // within an obstacle's bands
+  std::vector<double> dist_;
+  std::vector<int> parent_;
+  std::vector<std::array<int, 3>> inflation_;  // (dr, dc, 0 blocked / 1.. clearance step) offsets
+  std::vector<float> inflation_cost_;
+};
+
+/// Steers `inner` toward the planner's waypoint: the observation's goal bearing becomes the
+/// waypoint's bearing (the distance stays the goal's), the maps and velocities are unchanged.
+/// With config.memory it keeps the episode map (reset() clears it): the robot's heading θ is
+/// the sum of ω·period over the steps, its position follows from the goal's distance and
+/// bearing, since the goal stands still (the grid's origin).
+class WaypointPolicy : public Policy {
+ public:
+  /// Throws Error for a bad config or costmap config, or a null inner policy.
+  WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config, const costmap::CostmapConfig& map);
+  WaypointPolicy(const WaypointPolicy& other);
+
+  void reset() override;
+  int act(const sim::Observation& observation) override;
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
+  std::string name() const override { return inner_->name() + "+waypoints"; }
+  const Policy& inner() const { return *inner_; }
+  /// The last plan (for drawing and tests).
+  /// With memory the waypoint and path are in the episode map's frame (goal at the origin).
+  const WaypointPlan& lastPlan() const { return last_; }
+  /// The episode map (memory mode; empty otherwise), costmap encoding.
+  const std::vector<std::uint8_t>& episodeMap() const { return world_; }
+
+ private:
+  void remember(const std::uint8_t* local, double px, double py);
+
+  std::unique_ptr<Policy> inner_;
+  WaypointConfig config_;
+  int local_cells_ = 60;
+  double resolution_m_ = 0.1;
+  WaypointPlanner planner_;
+  WaypointPlan last_;
+  std::vector<std::uint8_t> world_;
+  bool started_ = false;
+  double heading_ = 0.0;
+};
+
+}  // namespace drqn::nav

@@ -1,0 +1,304 @@
+#include "drqn/nav/waypoint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+namespace drqn::nav {
+namespace {
+
+constexpr std::uint8_t kUnknown = 128;
+constexpr std::uint8_t kObstacle = 255;
+
+}  // namespace
+
+void WaypointConfig::validate() const {
+  auto check = [](const char* field, double v, double lo, double hi) {
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream os;
+      os << "waypoint config: " << field << " = " << v << " must be in [" << lo << ", " << hi << "]";
+      throw Error(os.str());
+    }
+  };
+  check("inflation", inflation_m, 0.0, 2.0);
+  check("clearance", clearance_m, 0.0, 2.0);
+  check("clearance_cost", clearance_cost, 0.0, 1e3);
+  check("unknown_cost", unknown_cost, 0.0, 1e3);
+  check("blocked_cost", blocked_cost, 0.0, 1e6);
+  check("lookahead", lookahead_m, 0.1, 10.0);
+}
+
+WaypointPlanner::WaypointPlanner(const WaypointConfig& config, int cells, double resolution_m)
+    : config_(config), cells_(cells), resolution_m_(resolution_m) {
+  config_.validate();
+  if (cells < 2 || cells > 4096 || !std::isfinite(resolution_m) || resolution_m <= 0) {
+    throw Error("waypoint planner: bad grid of " + std::to_string(cells) + " cells at " +
+                std::to_string(resolution_m) + " m");
+  }
+  const std::size_t n = static_cast<std::size_t>(cells_) * static_cast<std::size_t>(cells_);
+  cell_cost_.assign(n, 0.f);
+  dist_.assign(n, 0.0);
+  parent_.assign(n, -1);
+  near_obstacle_.assign(n, 0);
+  const double reach = config_.inflation_m + config_.clearance_m;
+  const int k = static_cast<int>(std::ceil(reach / resolution_m_));
+  for (int dr = -k; dr <= k; ++dr) {
+    for (int dc = -k; dc <= k; ++dc) {
+      const double d = resolution_m_ * std::hypot(dr, dc);
+      if (d >= reach && !(dr == 0 && dc == 0)) continue;
+      float cost;
+      if (d < config_.inflation_m || (dr == 0 && dc == 0)) {
+        cost = static_cast<float>(config_.blocked_cost);
+      } else {
+        cost = static_cast<float>(config_.clearance_cost * (1.0 - (d - config_.inflation_m) / config_.clearance_m));
+      }
+      inflation_.push_back({dr, dc, 0});
+      inflation_cost_.push_back(cost);
+    }
+  }
+}
+
+WaypointPlan WaypointPlanner::plan(const std::uint8_t* map, double sx, double sy, double gx, double gy) {
+  const int n = cells_;
+  const double res = resolution_m_, half = 0.5 * n * res;
+  auto cx = [&](int r) { return half - res * (r + 0.5); };
+  auto cy = [&](int c) { return half - res * (c + 0.5); };
+  auto sz = [](int i) { return static_cast<std::size_t>(i); };
+
+  // Extra cost per metre of each cell: inflation around obstacles (the largest term), UNKNOWN.
+  std::fill(cell_cost_.begin(), cell_cost_.end(), 0.f);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      if (map[r * n + c] != kObstacle) continue;
+      for (std::size_t i = 0; i < inflation_.size(); ++i) {
+        const int rr = r + inflation_[i][0], cc = c + inflation_[i][1];
+        if (rr < 0 || cc < 0 || rr >= n || cc >= n) continue;
+        float& v = cell_cost_[sz(rr * n + cc)];
+        v = std::max(v, inflation_cost_[i]);
+      }
+    }
+  }
+  for (int i = 0; i < n * n; ++i) {
+    near_obstacle_[sz(i)] = cell_cost_[sz(i)] > 0.f;
+    if (map[i] == kUnknown) cell_cost_[sz(i)] += static_cast<float>(config_.unknown_cost);
+  }
+
+  auto cellOf = [&](double x, double y, int& r, int& c) {
+    const double fr = (half - x) / res, fc = (half - y) / res;
+    r = static_cast<int>(std::floor(fr));
+    c = static_cast<int>(std::floor(fc));
+    return r >= 0 && c >= 0 && r < n && c < n;
+  };
+  int gr = 0, gc = 0;
+  const bool goal_inside = cellOf(gx, gy, gr, gc);
+  const int goal_cell = goal_inside ? gr * n + gc : -1;
+  int sr = 0, sc = 0;
+  if (!cellOf(sx, sy, sr, sc)) {
+    sr = std::clamp(sr, 0, n - 1);
+    sc = std::clamp(sc, 0, n - 1);
+  }
+
+  // A* (the straight-line distance to the goal is a lower bound: every metre costs >= 1), from
+  // the start's cell and its neighbours; Dijkstra when the goal lies outside the grid.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::fill(dist_.begin(), dist_.end(), kInf);
+  std::fill(parent_.begin(), parent_.end(), -1);
+  auto h = [&](int i) { return goal_inside ? std::hypot(cx(i / n) - gx, cy(i % n) - gy) : 0.0; };
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (int r = std::max(0, sr - 1); r <= std::min(n - 1, sr + 1); ++r) {
+    for (int c = std::max(0, sc - 1); c <= std::min(n - 1, sc + 1); ++c) {
+      const int i = r * n + c;
+      dist_[sz(i)] = std::hypot(cx(r) - sx, cy(c) - sy);
+      open.push({dist_[sz(i)] + h(i), i});
+    }
+  }
+  static const int kDr[8] = {-1, 1, 0, 0, -1, -1, 1, 1};
+  static const int kDc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
+  const double diag = res * std::sqrt(2.0);
+  while (!open.empty()) {
+    const auto [f, i] = open.top();
+    open.pop();
+    const double d = dist_[sz(i)];
+    if (f > d + h(i) + 1e-9) continue;
+    if (i == goal_cell) break;
+    const int r = i / n, c = i % n;
+    for (int k = 0; k < 8; ++k) {
+      const int rr = r + kDr[k], cc = c + kDc[k];
+      if (rr < 0 || cc < 0 || rr >= n || cc >= n) continue;
+      const int j = rr * n + cc;
+      const double step = (k < 4 ? res : diag) * (1.0 + 0.5 * (cell_cost_[sz(i)] + cell_cost_[sz(j)]));
+      if (d + step < dist_[sz(j)]) {
+        dist_[sz(j)] = d + step;
+        parent_[sz(j)] = i;
+        open.push({d + step + h(j), j});
+      }
+    }
+  }
+
+  // The end cell: the goal's, or the border cell with the least cost to the goal beyond it.
+  int end = goal_cell;
+  double end_cost = goal_inside ? dist_[sz(goal_cell)] : kInf;
+  if (!goal_inside) {
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) {
+        if (r != 0 && c != 0 && r != n - 1 && c != n - 1) continue;
+        const int i = r * n + c;
+        const double total = dist_[sz(i)] + std::hypot(cx(r) - gx, cy(c) - gy);
+        if (total < end_cost) {
+          end_cost = total;
+          end = i;
+        }
+      }
+    }
+  }
+
+  WaypointPlan plan;
+  plan.cost = end_cost;
+  for (int i = end; i >= 0; i = parent_[sz(i)]) plan.path.push_back({cx(i / n), cy(i % n)});
+  std::reverse(plan.path.begin(), plan.path.end());
+  // A goal in plain sight: the straight line to it (within the grid) keeps out of every band.
+  const double span = std::hypot(gx - sx, gy - sy);
+  const int samples = static_cast<int>(std::ceil(span / (0.5 * res)));
+  bool clear = true;
+  for (int k = 0; k <= samples && clear; ++k) {
+    const double t = samples > 0 ? static_cast<double>(k) / samples : 0.0;
+    int r = 0, c = 0;
+    if (cellOf(sx + t * (gx - sx), sy + t * (gy - sy), r, c)) clear = !near_obstacle_[sz(r * n + c)];
+  }
+  if (clear) {
+    plan.x_m = gx;
+    plan.y_m = gy;
+    plan.goal_reached = true;
+    plan.path_length_m = span;
+    return plan;
+  }
+  // The polyline start -> cell centres -> goal; the waypoint lies lookahead_m along it.
+  std::vector<std::array<double, 2>> line;
+  line.push_back({sx, sy});
+  line.insert(line.end(), plan.path.begin(), plan.path.end());
+  line.push_back({gx, gy});
+  double walked = 0.0;
+  bool placed = false;
+  for (std::size_t k = 1; k < line.size(); ++k) {
+    const double seg = std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]);
+    if (!placed && seg > 0 && walked + seg >= config_.lookahead_m) {
+      const double t = (config_.lookahead_m - walked) / seg;
+      plan.x_m = line[k - 1][0] + t * (line[k][0] - line[k - 1][0]);
+      plan.y_m = line[k - 1][1] + t * (line[k][1] - line[k - 1][1]);
+      placed = true;
+    }
+    walked += seg;
+  }
+  plan.path_length_m = walked;
+  if (!placed) {
+    plan.x_m = gx;
+    plan.y_m = gy;
+    plan.goal_reached = true;
+  }
+  return plan;
+}
+
+namespace {
+
+int worldCells(const WaypointConfig& config, const costmap::CostmapConfig& map) {
+  config.validate();
+  map.validate();
+  if (!config.memory) return map.cells();
+  if (!std::isfinite(config.world_size_m) || config.world_size_m < 1.0 || config.world_size_m > 200.0 ||
+      !std::isfinite(config.period_s) || config.period_s <= 0 || config.period_s > 10) {
+    throw Error("waypoint config: world_size must be in [1, 200] m and period in (0, 10] s");
+  }
+  return static_cast<int>(std::lround(config.world_size_m / map.resolution_m));
+}
+
+}  // namespace
+
+WaypointPolicy::WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config,
+                               const costmap::CostmapConfig& map)
+    : inner_(std::move(inner)),
+      config_(config),
+      local_cells_(map.cells()),
+      resolution_m_(map.resolution_m),
+      planner_(config, worldCells(config, map), map.resolution_m) {
+  if (!inner_) throw Error("waypoint policy: no inner policy");
+}
+
+WaypointPolicy::WaypointPolicy(const WaypointPolicy& other)
+    : inner_(other.inner_->clone()),
+      config_(other.config_),
+      local_cells_(other.local_cells_),
+      resolution_m_(other.resolution_m_),
+      planner_(other.planner_),
+      last_(other.last_),
+      world_(other.world_),
+      started_(other.started_),
+      heading_(other.heading_) {}
+
+void WaypointPolicy::reset() {
+  inner_->reset();
+  started_ = false;
+  heading_ = 0.0;
+  world_.clear();
+  last_ = {};
+}
+
+void WaypointPolicy::remember(const std::uint8_t* local, double px, double py) {
+  const int n = planner_.cells(), m = local_cells_;
+  const double res = resolution_m_, half_w = 0.5 * n * res, half_l = 0.5 * m * res;
+  const double ch = std::cos(heading_), sh = std::sin(heading_);
+  // FREE first, then OBSTACLE, so that an obstacle cell is never lost to a free neighbour that
+  // lands on the same episode-map cell.
+  for (const std::uint8_t value : {std::uint8_t{0}, kObstacle}) {
+    for (int r = 0; r < m; ++r) {
+      const double x = half_l - res * (r + 0.5);
+      for (int c = 0; c < m; ++c) {
+        if (local[r * m + c] != value) continue;
+        const double y = half_l - res * (c + 0.5);
+        const double wx = px + ch * x - sh * y, wy = py + sh * x + ch * y;
+        const int wr = static_cast<int>(std::floor((half_w - wx) / res));
+        const int wc = static_cast<int>(std::floor((half_w - wy) / res));
+        if (wr < 0 || wc < 0 || wr >= n || wc >= n) continue;
+        world_[static_cast<std::size_t>(wr * n + wc)] = value;
+      }
+    }
+  }
+}
+
+int WaypointPolicy::act(const sim::Observation& observation) {
+  const int m = local_cells_;
+  const std::size_t hw = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+  if (observation.maps.size() < hw || observation.maps.size() % hw != 0) {
+    throw Error("waypoint policy: observation holds " + std::to_string(observation.maps.size()) +
+                " map bytes, not a stack of " + std::to_string(m) + "x" + std::to_string(m) + " maps");
+  }
+  const std::uint8_t* newest = observation.maps.data() + observation.maps.size() - hw;
+  const double d = observation.state[0], b = observation.state[1];
+  double bearing = b;
+  if (!config_.memory) {
+    last_ = planner_.plan(newest, 0.0, 0.0, d * std::cos(b), d * std::sin(b));
+    if (!last_.goal_reached) bearing = std::atan2(last_.y_m, last_.x_m);
+  } else {
+    // The episode map's frame: the goal at the origin, axes along the first step's heading.
+    if (started_) heading_ += observation.state[3] * config_.period_s;
+    if (!started_) world_.assign(static_cast<std::size_t>(planner_.cells()) * planner_.cells(), kUnknown);
+    started_ = true;
+    const double ch = std::cos(heading_), sh = std::sin(heading_);
+    const double gx_r = d * std::cos(b), gy_r = d * std::sin(b);
+    const double px = -(ch * gx_r - sh * gy_r), py = -(sh * gx_r + ch * gy_r);
+    remember(newest, px, py);
+    last_ = planner_.plan(world_.data(), px, py, 0.0, 0.0);
+    if (!last_.goal_reached) {
+      const double dx = last_.x_m - px, dy = last_.y_m - py;
+      bearing = std::atan2(-sh * dx + ch * dy, ch * dx + sh * dy);
+    }
+  }
+  if (bearing == b) return inner_->act(observation);
+  sim::Observation steered = observation;
+  steered.state[1] = static_cast<float>(bearing);
+  return inner_->act(steered);
+}
+
+}  // namespace drqn::nav

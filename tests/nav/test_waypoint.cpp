@@ -1,0 +1,235 @@
+// WaypointPlanner against a brute-force shortest path (Bellman-Ford relaxation to a fixed
+// point with the documented cost model), and WaypointPolicy's steering and episode map.
+#include "drqn/nav/waypoint.hpp"
+
+#include "drqn/costmap/types.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace drqn::nav {
+namespace {
+
+constexpr int kN = 60;
+constexpr double kRes = 0.1;
+
+std::vector<std::uint8_t> grid(int n = kN, std::uint8_t fill = costmap::FREE) {
+  return std::vector<std::uint8_t>(static_cast<std::size_t>(n) * n, fill);
+}
+// The cell holding robot-frame point (x, y) on an n-cell grid (DESIGN.md orientation).
+int cell(double x, double y, int n = kN) {
+  const double half = 0.5 * n * kRes;
+  return static_cast<int>(std::floor((half - x) / kRes)) * n + static_cast<int>(std::floor((half - y) / kRes));
+}
+
+// The documented cost model, computed independently: extra cost per metre of each cell.
+std::vector<double> extraCosts(const std::vector<std::uint8_t>& m, int n, const WaypointConfig& c) {
+  std::vector<double> extra(m.size(), 0.0);
+  for (int i = 0; i < n * n; ++i) {
+    double worst = 0.0;
+    for (int j = 0; j < n * n; ++j) {
+      if (m[static_cast<std::size_t>(j)] != costmap::OBSTACLE) continue;
+      const double d = kRes * std::hypot(i / n - j / n, i % n - j % n);
+      if (d < c.inflation_m || i == j) worst = std::max(worst, c.blocked_cost);
+      else if (d < c.inflation_m + c.clearance_m)
+        worst = std::max(worst, c.clearance_cost * (1.0 - (d - c.inflation_m) / c.clearance_m));
+    }
+    extra[static_cast<std::size_t>(i)] = worst + (m[static_cast<std::size_t>(i)] == costmap::UNKNOWN ? c.unknown_cost : 0.0);
+  }
+  return extra;
+}
+
+// Bellman-Ford from the start cell's 3x3 block to every cell.
+std::vector<double> bruteForce(const std::vector<std::uint8_t>& m, int n, const WaypointConfig& c, double sx,
+                               double sy) {
+  const auto extra = extraCosts(m, n, c);
+  const double half = 0.5 * n * kRes;
+  std::vector<double> dist(m.size(), std::numeric_limits<double>::infinity());
+  const int s = cell(sx, sy, n), sr = s / n, sc = s % n;
+  for (int r = sr - 1; r <= sr + 1; ++r)
+    for (int q = sc - 1; q <= sc + 1; ++q)
+      if (r >= 0 && q >= 0 && r < n && q < n)
+        dist[static_cast<std::size_t>(r * n + q)] =
+            std::hypot(half - kRes * (r + 0.5) - sx, half - kRes * (q + 0.5) - sy);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int i = 0; i < n * n; ++i) {
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int r = i / n + dr, q = i % n + dc;
+          if ((dr == 0 && dc == 0) || r < 0 || q < 0 || r >= n || q >= n) continue;
+          const int j = r * n + q;
+          const double step = kRes * std::hypot(dr, dc) *
+                              (1.0 + 0.5 * (extra[static_cast<std::size_t>(i)] + extra[static_cast<std::size_t>(j)]));
+          if (dist[static_cast<std::size_t>(i)] + step < dist[static_cast<std::size_t>(j)] - 1e-12) {
+            dist[static_cast<std::size_t>(j)] = dist[static_cast<std::size_t>(i)] + step;
+            changed = true;
+          }
+        }
+      }
+    }
+  }
+  return dist;
+}
+
+TEST(WaypointPlanner, AGoalInPlainSightIsTheWaypoint) {
+  WaypointPlanner p(WaypointConfig{}, kN, kRes);
+  auto m = grid();
+  const WaypointPlan plan = p.plan(m.data(), 0.0, 0.0, 2.0, 0.3);
+  EXPECT_TRUE(plan.goal_reached);
+  EXPECT_DOUBLE_EQ(plan.x_m, 2.0);
+  EXPECT_DOUBLE_EQ(plan.y_m, 0.3);
+  // An obstacle 0.45 m beside the line is within its clearance band (0.2 + 0.3 m): the waypoint
+  // then lies 1 m along the grid path, which keeps away from it.
+  m[static_cast<std::size_t>(cell(1.05, -0.25))] = costmap::OBSTACLE;
+  const WaypointPlan side = p.plan(m.data(), 0.0, 0.0, 2.0, 0.3);
+  EXPECT_FALSE(side.goal_reached);
+  EXPECT_NEAR(std::hypot(side.x_m, side.y_m), 1.0, 0.1);
+  EXPECT_GT(side.y_m, 0.0);
+  EXPECT_NEAR(side.path_length_m, std::hypot(2.0, 0.3), 0.2);
+  // Unknown cells do not hide a goal in sight.
+  const auto unknown = grid(kN, costmap::UNKNOWN);
+  EXPECT_TRUE(p.plan(unknown.data(), 0.0, 0.0, 2.0, 0.3).goal_reached);
+}
+
+TEST(WaypointPlanner, CostEqualsBruteForceAroundAWallWithAGap) {
+  const int n = 24;  // 2.4 m: small enough for the brute force
+  WaypointConfig c;
+  c.unknown_cost = 0.5;
+  WaypointPlanner p(c, n, kRes);
+  auto m = grid(n);
+  // A wall across the way 0.6 m ahead (row 5), a gap at columns 3-9 (y 0.25 to 0.85 m left).
+  for (int q = 0; q < n; ++q)
+    if (q < 3 || q > 9) m[static_cast<std::size_t>(5 * n + q)] = costmap::OBSTACLE;
+  for (int r = 14; r < 20; ++r) m[static_cast<std::size_t>(r * n + 20)] = costmap::UNKNOWN;
+  const double gx = 1.0, gy = 0.0;  // beyond the wall
+  const WaypointPlan plan = p.plan(m.data(), -0.5, 0.0, gx, gy);
+  const auto dist = bruteForce(m, n, c, -0.5, 0.0);
+  EXPECT_NEAR(plan.cost, dist[static_cast<std::size_t>(cell(gx, gy, n))], 1e-6);  // float cell costs
+  // The path crosses row 5 inside the gap.
+  bool crossed = false;
+  for (const auto& q : plan.path) {
+    if (cell(q[0], q[1], n) / n != 5) continue;
+    crossed = true;
+    EXPECT_GT(q[1], 0.2) << "crossed the wall at y = " << q[1];
+    EXPECT_LT(q[1], 0.9);
+  }
+  EXPECT_TRUE(crossed);
+  // The waypoint lies on the gap's side (left), not straight at the goal.
+  EXPECT_GT(std::atan2(plan.y_m + 0.0, plan.x_m + 0.5), 0.1);
+}
+
+TEST(WaypointPlanner, GoalOutsideTheGridIsReachedThroughTheBorder) {
+  WaypointConfig c;
+  WaypointPlanner p(c, kN, kRes);
+  auto m = grid();
+  // A long wall 1 m ahead from y = -3 to y = 2 (columns 10..59): the way round is on the left.
+  for (int q = 10; q < kN; ++q) m[static_cast<std::size_t>(20 * kN + q)] = costmap::OBSTACLE;
+  const WaypointPlan plan = p.plan(m.data(), 0.0, 0.0, 10.0, 0.0);
+  const auto dist = bruteForce(m, kN, c, 0.0, 0.0);
+  double best = std::numeric_limits<double>::infinity();
+  const double half = 0.5 * kN * kRes;
+  for (int i = 0; i < kN * kN; ++i) {
+    const int r = i / kN, q = i % kN;
+    if (r != 0 && q != 0 && r != kN - 1 && q != kN - 1) continue;
+    best = std::min(best, dist[static_cast<std::size_t>(i)] +
+                              std::hypot(half - kRes * (r + 0.5) - 10.0, half - kRes * (q + 0.5)));
+  }
+  EXPECT_NEAR(plan.cost, best, 1e-6);
+  EXPECT_GT(plan.y_m, 0.3);  // heads left, round the wall's open end
+  const auto& last = plan.path.back();
+  EXPECT_TRUE(std::abs(last[0]) > 2.9 || std::abs(last[1]) > 2.9) << "ends on the border";
+}
+
+TEST(WaypointConfig, BadValuesNameTheField) {
+  WaypointConfig c;
+  c.lookahead_m = 0.0;
+  try {
+    c.validate();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("lookahead"), std::string::npos) << e.what();
+  }
+  c = {};
+  c.inflation_m = -0.1;
+  EXPECT_THROW(WaypointPlanner(c, kN, kRes), Error);
+  EXPECT_THROW(WaypointPlanner(WaypointConfig{}, 1, kRes), Error);
+}
+
+// Records the observations it is given; always drives straight on at 0.6 m/s.
+class Recorder : public Policy {
+ public:
+  explicit Recorder(std::vector<sim::Observation>* seen) : seen_(seen) {}
+  void reset() override {}
+  int act(const sim::Observation& o) override {
+    seen_->push_back(o);
+    return 24;
+  }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<Recorder>(*this); }
+  std::string name() const override { return "recorder"; }
+
+ private:
+  std::vector<sim::Observation>* seen_;
+};
+
+sim::Observation observation(const std::vector<std::uint8_t>& map, float d, float b, float v, float w) {
+  sim::Observation o;
+  o.maps = map;
+  o.state = {d, b, v, w};
+  return o;
+}
+
+TEST(WaypointPolicy, SteersTheInnerPolicyAndKeepsTheRest) {
+  std::vector<sim::Observation> seen;
+  WaypointConfig c;
+  c.memory = false;
+  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
+  auto m = grid();
+  for (int q = 0; q < 40; ++q) m[static_cast<std::size_t>(20 * kN + q)] = costmap::OBSTACLE;  // left part blocked
+  EXPECT_EQ(p.act(observation(m, 2.0f, 0.0f, 0.2f, -0.3f)), 24);
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_LT(seen[0].state[1], -0.1f);  // steered right, round the wall's end at y = -1 m
+  EXPECT_FLOAT_EQ(seen[0].state[0], 2.0f);
+  EXPECT_FLOAT_EQ(seen[0].state[2], 0.2f);
+  EXPECT_FLOAT_EQ(seen[0].state[3], -0.3f);
+  EXPECT_EQ(seen[0].maps, m);
+  // Nothing in the way: the observation passes unchanged.
+  p.act(observation(grid(), 2.0f, 0.4f, 0.0f, 0.0f));
+  EXPECT_FLOAT_EQ(seen[1].state[1], 0.4f);
+  EXPECT_EQ(p.name(), "recorder+waypoints");
+  EXPECT_THROW(p.act(observation(std::vector<std::uint8_t>(100), 1.0f, 0.0f, 0.0f, 0.0f)), Error);
+}
+
+TEST(WaypointPolicy, EpisodeMapPlacesCellsByTheIntegratedHeadingAndTheGoal) {
+  std::vector<sim::Observation> seen;
+  WaypointConfig c;  // memory on, period 0.2 s
+  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
+  p.reset();
+  // Step 0: goal 4 m ahead; an obstacle cell 1 m ahead, 1 m left of the robot.
+  auto m = grid(kN, costmap::UNKNOWN);
+  m[static_cast<std::size_t>(cell(1.05, 1.05))] = costmap::OBSTACLE;
+  p.act(observation(m, 4.0f, 0.0f, 0.0f, 0.0f));
+  // World frame: the goal at the origin, x along the first heading; the robot at (-4, 0), so the
+  // cell's centre is at (-2.95, 1.05).
+  const int wn = 200;
+  const auto& world = p.episodeMap();
+  ASSERT_EQ(world.size(), static_cast<std::size_t>(wn * wn));
+  EXPECT_EQ(world[static_cast<std::size_t>(cell(-2.95, 1.05, wn))], costmap::OBSTACLE);
+  // Step 1: the robot turned by ω·period = π/2 (left) in place; it now sees a free cell 1 m
+  // ahead, i.e. world (-4, 1); the goal is now on its right.
+  const float w = static_cast<float>(M_PI / 2 / 0.2);
+  auto m1 = grid(kN, costmap::UNKNOWN);
+  m1[static_cast<std::size_t>(cell(1.05, 0.05))] = costmap::FREE;
+  p.act(observation(m1, 4.0f, static_cast<float>(-M_PI / 2), 0.0f, w));
+  EXPECT_EQ(world[static_cast<std::size_t>(cell(-4.05, 1.05, wn))], costmap::FREE);
+  EXPECT_EQ(world[static_cast<std::size_t>(cell(-2.95, 1.05, wn))], costmap::OBSTACLE) << "remembered";
+  // reset() forgets the episode.
+  p.reset();
+  EXPECT_TRUE(p.episodeMap().empty());
+}
+
+}  // namespace
+}  // namespace drqn::nav
