@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool no_noise = false, quiet = false, shield = false, no_shield = false, waypoints = false;
+  bool no_noise = false, quiet = false, shield = false, no_shield = false, waypoints = false, no_waypoints = false;
   nav::ShieldConfig shield_config;
   nav::WaypointConfig waypoint_config;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--waypoints", waypoints, "steer the policy toward waypoints of a grid planner on its own costmap "
                "(docs/waypoints.md)");
+  app.add_flag("--no-waypoints", no_waypoints, "steer toward the goal even if the model was trained with waypoints");
   app.add_option("--waypoint-lookahead", waypoint_config.lookahead_m, "waypoints: distance along the path, m")
       ->capture_default_str();
   app.add_option("--waypoint-unknown-cost", waypoint_config.unknown_cost,
@@ -146,6 +147,22 @@ int main(int argc, char** argv) {
       policy = std::move(model);
     }
     const auto* model_policy = dynamic_cast<const nav::ModelPolicy*>(policy.get());
+    if (waypoints && no_waypoints) throw nav::Error("--waypoints and --no-waypoints exclude each other");
+    if (model_policy && model_policy->info().waypoints.enabled && !no_waypoints) {
+      // Trained steered by waypoints: the trained planner, unless options override its keys.
+      const nav::WaypointConfig trained = model_policy->info().waypoints;
+      if (app.count("--waypoint-lookahead") == 0) waypoint_config.lookahead_m = trained.lookahead_m;
+      if (app.count("--waypoint-unknown-cost") == 0) waypoint_config.unknown_cost = trained.unknown_cost;
+      if (app.count("--waypoint-inflation") == 0) waypoint_config.inflation_m = trained.inflation_m;
+      if (app.count("--waypoint-no-memory") == 0) waypoint_config.memory = trained.memory;
+      waypoint_config.clearance_m = trained.clearance_m;
+      waypoint_config.clearance_cost = trained.clearance_cost;
+      waypoint_config.blocked_cost = trained.blocked_cost;
+      waypoint_config.world_size_m = trained.world_size_m;
+      waypoints = true;
+    }
+    waypoint_config.enabled = waypoints;
+    waypoint_config.period_s = base.robot.period_s;
     if (waypoints) policy = std::make_unique<nav::WaypointPolicy>(std::move(policy), waypoint_config, base.costmap);
 
     std::vector<Target> targets;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -397,13 +398,23 @@ struct Navigator::Impl {
   sim::Pose2D last_pose;
   Command last_command;
   bool aligning = true;  // since the last reset: the goal has not yet come within turn_in_place_rad
+  // A model trained steered by waypoints is steered the same way, on a map around the goal.
+  std::optional<nav::WaypointSteering> steering;
+  double steering_goal_x = 0.0, steering_goal_y = 0.0;
 
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
-      : cfg(c), policy(std::move(p)), perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {}
+      : cfg(c), policy(std::move(p)), perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {
+    if (policy.info().waypoints.enabled) {
+      nav::WaypointConfig w = policy.info().waypoints;
+      w.period_s = c.period_s;
+      steering.emplace(w, c.costmap);
+    }
+  }
 
   void clear() {
     perception.reset();
     policy.reset();
+    if (steering) steering->reset();
     has_last = false;
     last_command = {};
     aligning = true;
@@ -537,8 +548,13 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     const sim::Velocity vel = cfg.velocity_source == NavigatorConfig::VelocitySource::Odometry
                                   ? sim::Velocity{odom.v, odom.omega}
                                   : sim::Velocity{m.last_command.v, m.last_command.omega};
-    const sim::Observation obs = m.perception.observation(pose, goal.x, goal.y, vel);
+    sim::Observation obs = m.perception.observation(pose, goal.x, goal.y, vel);
     const auto tp = Clock::now();
+    if (m.steering) {
+      if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.steering->reset();  // a new goal
+      m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;
+      m.steering->steer(obs, odom.yaw);
+    }
     int a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
     d.ms_policy = msSince(tp);
     if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {

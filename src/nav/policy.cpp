@@ -96,6 +96,21 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
       info.shield.validate();
     }
   }
+  if (const auto* wp = get("waypoints")) {
+    WaypointConfig& w = info.waypoints;
+    w.enabled = *wp == "1";
+    if (w.enabled) {
+      w.memory = number("waypoints.memory") != 0;
+      w.inflation_m = number("waypoints.inflation");
+      w.clearance_m = number("waypoints.clearance");
+      w.clearance_cost = number("waypoints.clearance_cost");
+      w.unknown_cost = number("waypoints.unknown_cost");
+      w.blocked_cost = number("waypoints.blocked_cost");
+      w.lookahead_m = number("waypoints.lookahead");
+      w.world_size_m = number("waypoints.world_size");
+      w.validate();
+    }
+  }
   return info;
 }
 

@@ -159,7 +159,7 @@ void TrainConfig::validate() const {
 
 TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& base_dir) {
   TrainConfig c;
-  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "env"});
+  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "waypoints", "env"});
   read(root, "", "seed", c.seed);
   read(root, "", "algorithm", c.algorithm);
   if (c.algorithm != "dqn" && c.algorithm != "ppo") bad("algorithm", "'" + c.algorithm + "' is neither dqn nor ppo");
@@ -312,6 +312,11 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
     throw Error(e.what());
   }
   if (c.shield.enabled && c.algorithm == "ppo") throw Error("shield.enabled: the shield needs algorithm dqn (Q-values)");
+  try {
+    c.waypoints = WaypointConfig::fromYaml(root["waypoints"]);
+  } catch (const std::exception& e) {
+    throw Error(e.what());
+  }
   c.env_node = root["env"] ? YAML::Clone(root["env"]) : YAML::Node(YAML::NodeType::Map);
   try {
     c.env = sim::EnvConfig::fromYaml(c.env_node, base_dir);
@@ -420,6 +425,17 @@ YAML::Node TrainConfig::toYaml() const {
   sh["horizon"] = shield.horizon_s;
   sh["margin"] = shield.margin_m;
   root["shield"] = sh;
+  YAML::Node wp;
+  wp["enabled"] = waypoints.enabled;
+  wp["memory"] = waypoints.memory;
+  wp["inflation"] = waypoints.inflation_m;
+  wp["clearance"] = waypoints.clearance_m;
+  wp["clearance_cost"] = waypoints.clearance_cost;
+  wp["unknown_cost"] = waypoints.unknown_cost;
+  wp["blocked_cost"] = waypoints.blocked_cost;
+  wp["lookahead"] = waypoints.lookahead_m;
+  wp["world_size"] = waypoints.world_size_m;
+  root["waypoints"] = wp;
   root["env"] = env_node;
   return root;
 }

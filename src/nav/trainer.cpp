@@ -82,6 +82,7 @@ struct Trainer::EnvSlot {
   int level = 0;
   bool mixed = false;  // the running episode comes from the office-like or coffee-like generator
   sim::Observation obs;
+  std::optional<WaypointSteering> steering;  // config.waypoints, when enabled
   // The running episode: the newest map and the state of every observation, and the steps.
   std::vector<std::uint8_t> maps;
   std::vector<float> states;
@@ -144,6 +145,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
   for (int i = 0; i < config_.train.num_envs; ++i) {
     slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, config_.seed));
+    if (config_.waypoints.enabled) slots_.back()->steering.emplace(waypointConfig(), config_.env.costmap);
   }
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;
@@ -204,7 +206,8 @@ void Trainer::saveModel(const std::string& path) const {
   meta << "agent=" << (ppo_ ? "ppo" : "dqn") << "\nupdates=" << updates() << "\nenv_steps=" << env_steps_
        << "\nstored_state=" << (!ppo_ && config_.agent.stored_state ? 1 : 0) << "\n"
        << (config_.train.init_model.empty() ? "" : "init_model=" + config_.train.init_model + "\n")
-       << sensingMetadata(config_.env.costmap, config_.env.pipeline) << shieldMetadata(config_.shield);
+       << sensingMetadata(config_.env.costmap, config_.env.pipeline) << shieldMetadata(config_.shield)
+       << waypointMetadata(config_.waypoints);
   rl::saveModel(network(), path, meta.str());
 }
 
@@ -213,6 +216,12 @@ double Trainer::epsilon() const {
   const auto& a = config_.agent;
   const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
   return a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+}
+
+WaypointConfig Trainer::waypointConfig() const {
+  WaypointConfig c = config_.waypoints;
+  c.period_s = config_.env.robot.period_s;
+  return c;
 }
 
 void Trainer::startEpisode(EnvSlot& s) {
@@ -227,6 +236,10 @@ void Trainer::startEpisode(EnvSlot& s) {
     s.obs = s.env.reset(sim::generate(f, seed, 0, config_.env.scenario.random), seed);
   } else {
     s.obs = s.env.reset(seed);
+  }
+  if (s.steering) {
+    s.steering->reset();
+    s.steering->steer(s.obs);
   }
   s.maps.clear(), s.states.clear(), s.actions.clear(), s.rewards.clear();
   s.ret = 0.0;
@@ -288,6 +301,7 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       }
     }
     sim::StepResult r = s.env.step(action);
+    if (s.steering) s.steering->steer(r.observation);
     s.actions.push_back(action);
     s.rewards.push_back(static_cast<float>(r.reward));
     s.ret += r.reward;
@@ -419,6 +433,12 @@ void Trainer::evaluate() {
   info.stored_state = !ppo_ && config_.agent.stored_state;
   ModelPolicy policy(std::move(copy), info);
   if (shield_) policy.setShield(*shield_);
+  std::unique_ptr<Policy> steered;
+  if (config_.waypoints.enabled) {
+    steered = std::make_unique<WaypointPolicy>(std::make_unique<ModelPolicy>(std::move(policy)), waypointConfig(),
+                                               config_.env.costmap);
+  }
+  const Policy& acting = steered ? *steered : static_cast<const Policy&>(policy);
   EvalOptions opt;
   opt.episodes = config_.train.eval_episodes;
   opt.first_seed = config_.train.eval_seed;
@@ -426,7 +446,7 @@ void Trainer::evaluate() {
   rl::setThreads(1);
   std::vector<EpisodeResult> results;
   for (const auto& env : envs) {
-    auto r = runEpisodes(env, policy, opt);
+    auto r = runEpisodes(env, acting, opt);
     results.insert(results.end(), std::make_move_iterator(r.begin()), std::make_move_iterator(r.end()));
   }
   EvalLog e;
@@ -751,6 +771,7 @@ void Trainer::restoreCheckpoint() {
     level_ = saved_level;
     for (int a : envs[i]["actions"].as<std::vector<int>>()) {
       sim::StepResult r = s.env.step(a);
+      if (s.steering) s.steering->steer(r.observation);
       s.actions.push_back(a);
       s.rewards.push_back(static_cast<float>(r.reward));
       s.ret += r.reward;

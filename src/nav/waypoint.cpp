@@ -1,5 +1,9 @@
 #include "drqn/nav/waypoint.hpp"
 
+#include "drqn/nav/policy.hpp"
+
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,6 +32,50 @@ void WaypointConfig::validate() const {
   check("unknown_cost", unknown_cost, 0.0, 1e3);
   check("blocked_cost", blocked_cost, 0.0, 1e6);
   check("lookahead", lookahead_m, 0.1, 10.0);
+  check("world_size", world_size_m, 1.0, 200.0);
+  check("period", period_s, 1e-3, 10.0);
+}
+
+WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
+  WaypointConfig c;
+  if (!node || node.IsNull()) return c;
+  if (!node.IsMap()) throw Error("waypoints: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    const std::string where = " (line " + std::to_string(kv.second.Mark().line + 1) + ")";
+    try {
+      if (key == "enabled") c.enabled = kv.second.as<bool>();
+      else if (key == "memory") c.memory = kv.second.as<bool>();
+      else if (key == "inflation") c.inflation_m = kv.second.as<double>();
+      else if (key == "clearance") c.clearance_m = kv.second.as<double>();
+      else if (key == "clearance_cost") c.clearance_cost = kv.second.as<double>();
+      else if (key == "unknown_cost") c.unknown_cost = kv.second.as<double>();
+      else if (key == "blocked_cost") c.blocked_cost = kv.second.as<double>();
+      else if (key == "lookahead") c.lookahead_m = kv.second.as<double>();
+      else if (key == "world_size") c.world_size_m = kv.second.as<double>();
+      else throw Error("waypoints: unknown key '" + key + "'" + where);
+    } catch (const YAML::Exception&) {
+      throw Error("waypoints." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
+    }
+  }
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (waypoints map, line " + std::to_string(node.Mark().line + 1) + ")");
+  }
+  return c;
+}
+
+std::string waypointMetadata(const WaypointConfig& c) {
+  if (!c.enabled) return "";
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "waypoints=1\nwaypoints.memory=%d\nwaypoints.inflation=%.17g\nwaypoints.clearance=%.17g\n"
+                "waypoints.clearance_cost=%.17g\nwaypoints.unknown_cost=%.17g\nwaypoints.blocked_cost=%.17g\n"
+                "waypoints.lookahead=%.17g\nwaypoints.world_size=%.17g\n",
+                c.memory ? 1 : 0, c.inflation_m, c.clearance_m, c.clearance_cost, c.unknown_cost, c.blocked_cost,
+                c.lookahead_m, c.world_size_m);
+  return buf;
 }
 
 WaypointPlanner::WaypointPlanner(const WaypointConfig& config, int cells, double resolution_m)
@@ -207,45 +255,25 @@ int worldCells(const WaypointConfig& config, const costmap::CostmapConfig& map) 
   config.validate();
   map.validate();
   if (!config.memory) return map.cells();
-  if (!std::isfinite(config.world_size_m) || config.world_size_m < 1.0 || config.world_size_m > 200.0 ||
-      !std::isfinite(config.period_s) || config.period_s <= 0 || config.period_s > 10) {
-    throw Error("waypoint config: world_size must be in [1, 200] m and period in (0, 10] s");
-  }
   return static_cast<int>(std::lround(config.world_size_m / map.resolution_m));
 }
 
 }  // namespace
 
-WaypointPolicy::WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config,
-                               const costmap::CostmapConfig& map)
-    : inner_(std::move(inner)),
-      config_(config),
+WaypointSteering::WaypointSteering(const WaypointConfig& config, const costmap::CostmapConfig& map)
+    : config_(config),
       local_cells_(map.cells()),
       resolution_m_(map.resolution_m),
-      planner_(config, worldCells(config, map), map.resolution_m) {
-  if (!inner_) throw Error("waypoint policy: no inner policy");
-}
+      planner_(config, worldCells(config, map), map.resolution_m) {}
 
-WaypointPolicy::WaypointPolicy(const WaypointPolicy& other)
-    : inner_(other.inner_->clone()),
-      config_(other.config_),
-      local_cells_(other.local_cells_),
-      resolution_m_(other.resolution_m_),
-      planner_(other.planner_),
-      last_(other.last_),
-      world_(other.world_),
-      started_(other.started_),
-      heading_(other.heading_) {}
-
-void WaypointPolicy::reset() {
-  inner_->reset();
+void WaypointSteering::reset() {
   started_ = false;
   heading_ = 0.0;
   world_.clear();
   last_ = {};
 }
 
-void WaypointPolicy::remember(const std::uint8_t* local, double px, double py) {
+void WaypointSteering::remember(const std::uint8_t* local, double px, double py) {
   const int n = planner_.cells(), m = local_cells_;
   const double res = resolution_m_, half_w = 0.5 * n * res, half_l = 0.5 * m * res;
   const double ch = std::cos(heading_), sh = std::sin(heading_);
@@ -267,37 +295,69 @@ void WaypointPolicy::remember(const std::uint8_t* local, double px, double py) {
   }
 }
 
-int WaypointPolicy::act(const sim::Observation& observation) {
-  const int m = local_cells_;
-  const std::size_t hw = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+namespace {
+
+const std::uint8_t* newestMap(const sim::Observation& observation, int cells) {
+  const std::size_t hw = static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells);
   if (observation.maps.size() < hw || observation.maps.size() % hw != 0) {
-    throw Error("waypoint policy: observation holds " + std::to_string(observation.maps.size()) +
-                " map bytes, not a stack of " + std::to_string(m) + "x" + std::to_string(m) + " maps");
+    throw Error("waypoints: observation holds " + std::to_string(observation.maps.size()) +
+                " map bytes, not a stack of " + std::to_string(cells) + "x" + std::to_string(cells) + " maps");
   }
-  const std::uint8_t* newest = observation.maps.data() + observation.maps.size() - hw;
+  return observation.maps.data() + observation.maps.size() - hw;
+}
+
+}  // namespace
+
+void WaypointSteering::steer(sim::Observation& observation) {
+  const std::uint8_t* newest = newestMap(observation, local_cells_);
+  // The episode map's axes: the first step's heading; then ω·period per step.
+  if (started_) heading_ += observation.state[3] * config_.period_s;
+  steerAt(observation, newest);
+}
+
+void WaypointSteering::steer(sim::Observation& observation, double heading_rad) {
+  const std::uint8_t* newest = newestMap(observation, local_cells_);
+  heading_ = heading_rad;
+  steerAt(observation, newest);
+}
+
+void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t* newest) {
   const double d = observation.state[0], b = observation.state[1];
-  double bearing = b;
   if (!config_.memory) {
     last_ = planner_.plan(newest, 0.0, 0.0, d * std::cos(b), d * std::sin(b));
-    if (!last_.goal_reached) bearing = std::atan2(last_.y_m, last_.x_m);
-  } else {
-    // The episode map's frame: the goal at the origin, axes along the first step's heading.
-    if (started_) heading_ += observation.state[3] * config_.period_s;
-    if (!started_) world_.assign(static_cast<std::size_t>(planner_.cells()) * planner_.cells(), kUnknown);
-    started_ = true;
-    const double ch = std::cos(heading_), sh = std::sin(heading_);
-    const double gx_r = d * std::cos(b), gy_r = d * std::sin(b);
-    const double px = -(ch * gx_r - sh * gy_r), py = -(sh * gx_r + ch * gy_r);
-    remember(newest, px, py);
-    last_ = planner_.plan(world_.data(), px, py, 0.0, 0.0);
-    if (!last_.goal_reached) {
-      const double dx = last_.x_m - px, dy = last_.y_m - py;
-      bearing = std::atan2(-sh * dx + ch * dy, ch * dx + sh * dy);
-    }
+    if (!last_.goal_reached) observation.state[1] = static_cast<float>(std::atan2(last_.y_m, last_.x_m));
+    return;
   }
-  if (bearing == b) return inner_->act(observation);
+  // The goal at the origin; the robot where the goal's distance and bearing place it.
+  if (!started_) world_.assign(static_cast<std::size_t>(planner_.cells()) * planner_.cells(), kUnknown);
+  started_ = true;
+  const double ch = std::cos(heading_), sh = std::sin(heading_);
+  const double gx_r = d * std::cos(b), gy_r = d * std::sin(b);
+  const double px = -(ch * gx_r - sh * gy_r), py = -(sh * gx_r + ch * gy_r);
+  remember(newest, px, py);
+  last_ = planner_.plan(world_.data(), px, py, 0.0, 0.0);
+  if (last_.goal_reached) return;
+  const double dx = last_.x_m - px, dy = last_.y_m - py;
+  observation.state[1] = static_cast<float>(std::atan2(-sh * dx + ch * dy, ch * dx + sh * dy));
+}
+
+WaypointPolicy::WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config,
+                               const costmap::CostmapConfig& map)
+    : inner_(std::move(inner)), steering_(config, map) {
+  if (!inner_) throw Error("waypoint policy: no inner policy");
+}
+
+WaypointPolicy::WaypointPolicy(const WaypointPolicy& other)
+    : inner_(other.inner_->clone()), steering_(other.steering_) {}
+
+void WaypointPolicy::reset() {
+  inner_->reset();
+  steering_.reset();
+}
+
+int WaypointPolicy::act(const sim::Observation& observation) {
   sim::Observation steered = observation;
-  steered.state[1] = static_cast<float>(bearing);
+  steering_.steer(steered);
   return inner_->act(steered);
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 namespace drqn {
@@ -19,12 +20,13 @@ namespace fs = std::filesystem;
 const std::string kShippedModel = std::string(DRQN_SOURCE_DIR) + "/data/models/drqn.bin";
 
 // A small randomly initialised network (no training needed: the test is about equality).
-std::string tinyModel(const std::string& name, rl::NetworkConfig cfg, std::uint64_t seed) {
+std::string tinyModel(const std::string& name, rl::NetworkConfig cfg, std::uint64_t seed,
+                      const std::string& metadata = "") {
   cfg.convs = {{8, 8, 4}, {16, 4, 2}, {16, 3, 1}};
   if (cfg.lstm_hidden > 0) cfg.lstm_hidden = 32;
   cfg.fc = {32};
   const fs::path path = fs::temp_directory_path() / ("drqn_test_navigator_" + name + ".bin");
-  rl::saveModel(rl::Network<float>(cfg, seed), path.string());
+  rl::saveModel(rl::Network<float>(cfg, seed), path.string(), metadata);
   return path.string();
 }
 
@@ -40,14 +42,23 @@ struct Episode {
   bool success = false, collision = false;
 };
 
-// The environment driven by nav::ModelPolicy: the reference.
-Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps) {
+// The environment driven by nav::ModelPolicy: the reference. A model trained with waypoints
+// is steered by the environment's true heading (the Navigator's odometry yaw).
+Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
+                   bool* steered = nullptr) {
   sim::Env env(cfg);
   nav::ModelPolicy policy = nav::ModelPolicy::load(model);
   policy.reset();
+  std::optional<nav::WaypointSteering> steering;
+  if (policy.info().waypoints.enabled) steering.emplace(policy.info().waypoints, cfg.costmap);
   sim::Observation obs = env.reset(seed);
   Episode e;
   for (int k = 0; k < max_steps; ++k) {
+    if (steering) {
+      const float goal_bearing = obs.state[1];
+      steering->steer(obs, env.pose().yaw_rad);
+      if (steered && obs.state[1] != goal_bearing) *steered = true;
+    }
     const int a = policy.act(obs);
     e.actions.push_back(a);
     const sim::StepResult r = env.step(a);
@@ -106,6 +117,25 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithATinyDrqn) {
     EXPECT_EQ(got.success, ref.success);
     EXPECT_EQ(got.collision, ref.collision);
   }
+}
+
+// Steered by waypoints (the model's metadata says so): the Navigator plans on its map around the
+// goal with the odometry's yaw, like the reference.
+TEST(Navigator, SameActionsAsTheEnvironmentWithWaypoints) {
+  nav::WaypointConfig w;
+  w.enabled = true;
+  const std::string model = tinyModel("drqn_waypoints", rl::drqnConfig(), 13, nav::waypointMetadata(w));
+  ASSERT_TRUE(nav::ModelPolicy::load(model).info().waypoints.enabled);
+  const sim::EnvConfig cfg = randomFamily(4);
+  bool steered = false;
+  for (std::uint64_t seed : {3u, 6u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Episode ref = closedLoop(cfg, model, seed, 60, &steered);
+    const Episode got = throughNavigator(cfg, model, seed, 60);
+    ASSERT_GT(ref.actions.size(), 5u);
+    EXPECT_EQ(got.actions, ref.actions);
+  }
+  EXPECT_TRUE(steered) << "no waypoint differed from the goal: the test would not notice a missing steering";
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

@@ -147,17 +147,18 @@ TEST(Trainer, RefusesToOverwriteARun) {
 }
 
 // Also with office-like and coffee-like episodes mixed in (their running episodes are rebuilt
-// from the seed on resume).
-class TrainerResume : public ::testing::TestWithParam<double> {};
+// from the seed on resume), and steered by waypoints (the episode maps are rebuilt with them).
+class TrainerResume : public ::testing::TestWithParam<std::pair<double, bool>> {};
 
 TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
   TrainConfig c = tinyConfig();
-  c.train.office_share = c.train.coffee_share = GetParam();
+  c.train.office_share = c.train.coffee_share = GetParam().first;
+  c.waypoints.enabled = GetParam().second;
   c.train.learning_starts = 40;
   c.train.eval_every = 0;
   c.train.total_env_steps = 240;
   std::atomic<bool> stop{false};
-  const std::string tag = GetParam() > 0 ? "_mixed" : "";
+  const std::string tag = std::string(GetParam().first > 0 ? "_mixed" : "") + (GetParam().second ? "_waypoints" : "");
   const fs::path straight = freshDir("straight" + tag), split = freshDir("split" + tag);
   {
     Trainer t(c, straight.string(), false);
@@ -186,7 +187,9 @@ TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
   };
   EXPECT_EQ(withoutWallTime(bytesOf(straight / "log.csv")), withoutWallTime(bytesOf(split / "log.csv")));
 }
-INSTANTIATE_TEST_SUITE_P(Trainer, TrainerResume, ::testing::Values(0.0, 0.3));
+INSTANTIATE_TEST_SUITE_P(Trainer, TrainerResume,
+                         ::testing::Values(std::make_pair(0.0, false), std::make_pair(0.3, false),
+                                           std::make_pair(0.3, true)));
 
 TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
   TrainConfig c = tinyConfig();

@@ -2,9 +2,12 @@
 // point with the documented cost model), and WaypointPolicy's steering and episode map.
 #include "drqn/nav/waypoint.hpp"
 
+#include "drqn/nav/policy.hpp"
+
 #include "drqn/costmap/types.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <limits>
@@ -159,6 +162,37 @@ TEST(WaypointConfig, BadValuesNameTheField) {
   EXPECT_THROW(WaypointPlanner(WaypointConfig{}, 1, kRes), Error);
 }
 
+TEST(WaypointConfig, YamlKeysAndModelMetadataRoundTrip) {
+  const WaypointConfig c = WaypointConfig::fromYaml(YAML::Load(
+      "{enabled: true, memory: false, inflation: 0.25, clearance: 0.4, clearance_cost: 3, unknown_cost: 0.5, "
+      "blocked_cost: 20, lookahead: 1.5, world_size: 30}"));
+  const ModelInfo info = modelInfoFromMetadata(waypointMetadata(c));
+  const WaypointConfig& r = info.waypoints;
+  EXPECT_TRUE(r.enabled);
+  EXPECT_FALSE(r.memory);
+  EXPECT_DOUBLE_EQ(r.inflation_m, 0.25);
+  EXPECT_DOUBLE_EQ(r.clearance_m, 0.4);
+  EXPECT_DOUBLE_EQ(r.clearance_cost, 3.0);
+  EXPECT_DOUBLE_EQ(r.unknown_cost, 0.5);
+  EXPECT_DOUBLE_EQ(r.blocked_cost, 20.0);
+  EXPECT_DOUBLE_EQ(r.lookahead_m, 1.5);
+  EXPECT_DOUBLE_EQ(r.world_size_m, 30.0);
+  EXPECT_EQ(waypointMetadata(WaypointConfig{}), "");  // off: no keys
+  EXPECT_FALSE(modelInfoFromMetadata("agent=dqn\n").waypoints.enabled);
+  auto message = [](const std::string& yaml) {
+    try {
+      WaypointConfig::fromYaml(YAML::Load(yaml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{lookahed: 1}").find("lookahed"), std::string::npos);
+  EXPECT_NE(message("{lookahead: far}").find("waypoints.lookahead"), std::string::npos);
+  EXPECT_NE(message("{inflation: -1}").find("inflation"), std::string::npos);
+  EXPECT_NE(message("[1, 2]").find("expected a map"), std::string::npos);
+}
+
 // Records the observations it is given; always drives straight on at 0.6 m/s.
 class Recorder : public Policy {
  public:
@@ -215,7 +249,7 @@ TEST(WaypointPolicy, EpisodeMapPlacesCellsByTheIntegratedHeadingAndTheGoal) {
   // World frame: the goal at the origin, x along the first heading; the robot at (-4, 0), so the
   // cell's centre is at (-2.95, 1.05).
   const int wn = 200;
-  const auto& world = p.episodeMap();
+  const auto& world = p.steering().episodeMap();
   ASSERT_EQ(world.size(), static_cast<std::size_t>(wn * wn));
   EXPECT_EQ(world[static_cast<std::size_t>(cell(-2.95, 1.05, wn))], costmap::OBSTACLE);
   // Step 1: the robot turned by ω·period = π/2 (left) in place; it now sees a free cell 1 m
@@ -228,7 +262,7 @@ TEST(WaypointPolicy, EpisodeMapPlacesCellsByTheIntegratedHeadingAndTheGoal) {
   EXPECT_EQ(world[static_cast<std::size_t>(cell(-2.95, 1.05, wn))], costmap::OBSTACLE) << "remembered";
   // reset() forgets the episode.
   p.reset();
-  EXPECT_TRUE(p.episodeMap().empty());
+  EXPECT_TRUE(p.steering().episodeMap().empty());
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "drqn/nav/shield.hpp"
+#include "drqn/nav/waypoint.hpp"
 #include "drqn/rl/network.hpp"
 #include "drqn/rl/policy.hpp"
 #include "drqn/sim/env.hpp"
@@ -76,6 +77,9 @@ struct ModelInfo {
   /// `shield=1` with `shield.horizon`, `shield.margin`: trained acting through the action
   /// shield, which ModelPolicy::load then switches on.
   ShieldConfig shield;
+  /// `waypoints=1` with `waypoints.*`: trained steered by the waypoint planner
+  /// (docs/waypoints.md), which drqn-eval then switches on.
+  WaypointConfig waypoints;
 };
 
 /// Reads ModelInfo from a model file's metadata text (unknown keys are ignored).
@@ -124,6 +128,27 @@ class ModelPolicy : public Policy {
   rl::QPolicy policy_;
   ModelInfo info_;
   std::optional<ActionShield> shield_;
+};
+
+/// Steers `inner` by a WaypointSteering: every observation's goal bearing becomes the
+/// waypoint's before `inner` acts on it (the global-planner / local-controller split of ROS
+/// navigation, on the robot's own map). Works with any policy.
+class WaypointPolicy : public Policy {
+ public:
+  /// Throws Error for a bad config or costmap config, or a null inner policy.
+  WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config, const costmap::CostmapConfig& map);
+  WaypointPolicy(const WaypointPolicy& other);
+
+  void reset() override;
+  int act(const sim::Observation& observation) override;
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
+  std::string name() const override { return inner_->name() + "+waypoints"; }
+  const Policy& inner() const { return *inner_; }
+  const WaypointSteering& steering() const { return steering_; }
+
+ private:
+  std::unique_ptr<Policy> inner_;
+  WaypointSteering steering_;
 };
 
 /// The rl view of the newest map of an observation (borrowed pointers into it).

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "drqn/nav/shield.hpp"
+#include "drqn/nav/waypoint.hpp"
 
 #include "drqn/rl/dqn_agent.hpp"
 #include "drqn/rl/ppo_agent.hpp"
@@ -79,6 +80,10 @@ struct TrainConfig {
   /// The action shield (docs/shield.md): the behaviour policy, the held-out evaluations and the
   /// saved model act through it (dqn only).
   ShieldConfig shield;
+  /// Steering by the waypoint planner (docs/waypoints.md): every observation the agent acts on
+  /// and learns from, in training and in the held-out evaluations, carries the waypoint's
+  /// bearing; the saved model records it, and drqn-eval then steers it the same way.
+  WaypointConfig waypoints;
   sim::EnvConfig env;
 
   bool isPpo() const { return algorithm == "ppo"; }
@@ -92,7 +97,8 @@ struct TrainConfig {
   /// (train.office_share / coffee_share, gated by train.mix_after_curriculum).
   bool mixesFamilies(int level) const;
   /// Parses the file layout of data/configs/*.yaml: seed, algorithm, network, architecture,
-  /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, shield {...}, env {...}
+  /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, shield {...},
+  /// waypoints {...}, env {...}
   /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
   /// other algorithm throw Error naming the key ("agent.learning_rate: ...").
   static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");

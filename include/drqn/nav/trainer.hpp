@@ -103,6 +103,7 @@ class Trainer {
   void appendLogs();
   void writeCurve() const;
   std::int64_t updates() const;
+  WaypointConfig waypointConfig() const;  ///< config_.waypoints with the robot's control period
 
   TrainConfig config_;
   std::string out_dir_;

@@ -4,40 +4,51 @@
 #pragma once
 
 #include "drqn/costmap/types.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/sim/env.hpp"
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
+namespace YAML {
+class Node;
+}
+
 namespace drqn::nav {
 
-/// Parameters of WaypointPlanner (docs/waypoints.md).
+/// Parameters of WaypointPlanner and WaypointSteering (docs/waypoints.md; YAML keys in
+/// brackets). Off by default: policies then steer toward the goal itself.
 struct WaypointConfig {
+  bool enabled = false;  ///< [enabled]
   /// Cells whose centre is nearer than this to an OBSTACLE cell's centre are blocked for the
   /// robot's centre (the robot radius plus a margin), m.
-  double inflation_m = 0.20;
+  double inflation_m = 0.20;  ///< [inflation]
   /// Beyond inflation_m, a cost that falls linearly to 0 at inflation_m + clearance_m keeps the
   /// path in the middle of passages (ROS's inflation layer), m.
-  double clearance_m = 0.30;
-  double clearance_cost = 2.0;  ///< extra cost per metre at the inflation edge (scaled linearly)
-  double unknown_cost = 0.3;    ///< extra cost per metre through UNKNOWN cells (0: optimistic)
+  double clearance_m = 0.30;  ///< [clearance]
+  double clearance_cost = 2.0;  ///< [clearance_cost] extra cost per metre at the inflation edge (scaled linearly)
+  double unknown_cost = 0.3;    ///< [unknown_cost] extra cost per metre through UNKNOWN cells (0: optimistic)
   /// Crossing a blocked cell costs this per metre instead of being forbidden, so a path
   /// always exists (out of a tight spot, or through a gap the map closed with noise).
-  double blocked_cost = 50.0;
-  double lookahead_m = 1.0;  ///< arc length along the path to the waypoint, m
+  double blocked_cost = 50.0;  ///< [blocked_cost]
+  double lookahead_m = 1.0;  ///< [lookahead] arc length along the path to the waypoint, m
   /// Plan on a map of the whole episode (WaypointPolicy): each costmap's known cells are
   /// written into a goal-centred grid of world_size_m, placed by the heading integrated from
   /// the observed angular velocity and the goal's observed position. false: plan on the
   /// newest costmap alone, which forgets what left its 6 m window.
-  bool memory = true;
-  double world_size_m = 20.0;  ///< side of the episode map, m
-  double period_s = 0.2;       ///< control period, for the heading integration, s
+  bool memory = true;           ///< [memory]
+  double world_size_m = 20.0;  ///< [world_size] side of the episode map, m
+  double period_s = 0.2;       ///< control period, for the heading integration (the robot's), s
   /// Throws Error naming the field out of its domain.
   void validate() const;
+  /// Reads the keys above from a map (absent keys keep their defaults); unknown keys and bad
+  /// values throw Error naming the key. Validates.
+  static WaypointConfig fromYaml(const YAML::Node& node);
 };
+
+/// The keys of an enabled WaypointConfig as model metadata lines (empty when off).
+std::string waypointMetadata(const WaypointConfig& config);
 
 /// The result of one plan.
 struct WaypointPlan {
@@ -84,32 +95,34 @@ class WaypointPlanner {
   std::vector<float> inflation_cost_;
 };
 
-/// Steers `inner` toward the planner's waypoint: the observation's goal bearing becomes the
-/// waypoint's bearing (the distance stays the goal's), the maps and velocities are unchanged.
-/// With config.memory it keeps the episode map (reset() clears it): the robot's heading θ is
-/// the sum of ω·period over the steps, its position follows from the goal's distance and
-/// bearing, since the goal stands still (the grid's origin).
-class WaypointPolicy : public Policy {
+/// Rewrites observations so that their goal bearing is the waypoint's (the distance stays the
+/// goal's; maps and velocities are unchanged). With config.memory it keeps the episode map
+/// (reset() clears it at an episode's start): the robot's heading θ is the sum of ω·period
+/// over the steps, its position follows from the goal's distance and bearing, since the goal
+/// stands still (the map's origin). Deterministic; copyable (one per environment).
+class WaypointSteering {
  public:
-  /// Throws Error for a bad config or costmap config, or a null inner policy.
-  WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config, const costmap::CostmapConfig& map);
-  WaypointPolicy(const WaypointPolicy& other);
+  /// `map`: the costmap geometry of the observations. Throws Error for a bad config.
+  WaypointSteering(const WaypointConfig& config, const costmap::CostmapConfig& map);
 
-  void reset() override;
-  int act(const sim::Observation& observation) override;
-  std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
-  std::string name() const override { return inner_->name() + "+waypoints"; }
-  const Policy& inner() const { return *inner_; }
-  /// The last plan (for drawing and tests).
-  /// With memory the waypoint and path are in the episode map's frame (goal at the origin).
+  void reset();
+  /// Steers `observation` in place (the newest of its maps is planned on). Throws Error for an
+  /// observation whose maps do not fit the costmap.
+  void steer(sim::Observation& observation);
+  /// The same with the robot's heading known (a robot's odometry yaw): the episode map's axes are
+  /// then those of the heading's frame and nothing is integrated.
+  void steer(sim::Observation& observation, double heading_rad);
+  const WaypointConfig& config() const { return config_; }
+  /// The last plan; with memory its waypoint and path are in the episode map's frame (goal at
+  /// the origin, x along the first heading).
   const WaypointPlan& lastPlan() const { return last_; }
-  /// The episode map (memory mode; empty otherwise), costmap encoding.
+  /// The episode map (memory mode; empty before the first step), costmap encoding.
   const std::vector<std::uint8_t>& episodeMap() const { return world_; }
 
  private:
   void remember(const std::uint8_t* local, double px, double py);
+  void steerAt(sim::Observation& observation, const std::uint8_t* newest);
 
-  std::unique_ptr<Policy> inner_;
   WaypointConfig config_;
   int local_cells_ = 60;
   double resolution_m_ = 0.1;
