@@ -38,6 +38,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -131,6 +132,13 @@ std::string recordInto(const EnvConfig& cfg, const Scenario& scenario, std::uint
   Env env(cfg);
   policy.reset();
   Observation obs = env.reset(scenario, seed);
+  // A model trained with waypoints is steered as drqn::Navigator steers it: by the odometry's yaw.
+  std::optional<drqn::nav::WaypointSteering> steering;
+  if (const auto* m = dynamic_cast<const drqn::nav::ModelPolicy*>(&policy); m && m->info().waypoints.enabled) {
+    drqn::nav::WaypointConfig w = m->info().waypoints;
+    w.period_s = cfg.robot.period_s;
+    steering.emplace(w, cfg.costmap);
+  }
   std::ostringstream poses, actions;
   poses << "frame,stamp_s,file,odom_stamp_s,x_m,y_m,yaw_rad,v_mps,w_radps\n";
   actions << "frame,stamp_s,action,v_mps,w_radps\n";
@@ -153,6 +161,7 @@ std::string recordInto(const EnvConfig& cfg, const Scenario& scenario, std::uint
           << "," << exact(p.yaw_rad) << "," << exact(v.v_mps) << "," << exact(v.w_radps) << "\n";
     if (env.episodeOver()) break;
     if (frame >= max_steps) break;
+    if (steering) steering->steer(obs, p.yaw_rad);
     const int a = policy.act(obs);
     const Velocity av = actionVelocity(a);
     actions << frame << "," << t << "," << a << "," << fmt("%g", av.v_mps) << "," << fmt("%g", av.w_radps) << "\n";

@@ -2,7 +2,9 @@
 // Navigator reproduces the recorded actions; bad recordings and arguments are clear errors.
 #include "run.hpp"
 
+#include "drqn/nav/policy.hpp"
 #include "drqn/nav/recording.hpp"
+#include "drqn/rl/serialize.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
@@ -54,10 +56,10 @@ std::vector<std::string> column(const fs::path& csv, const std::string& col) {
   return out;
 }
 
-void replayReproducesTheRecording(const std::string& format) {
-  const fs::path d = freshDir("replay_" + format);
+void replayReproducesTheRecording(const std::string& format, const std::string& model = kModel) {
+  const fs::path d = freshDir("replay_" + format + (model == kModel ? "" : "_model"));
   const std::string rec = (d / "rec").string(), out = (d / "out").string();
-  const auto r = run(kSim + " record --random 3 --model " + kModel + " --format " + format + " --max-steps 40 --out " + rec);
+  const auto r = run(kSim + " record --random 3 --model " + model + " --format " + format + " --max-steps 40 --out " + rec);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(d / "rec" / "frames" / ("000000." + format)));
   const auto recorded = column(d / "rec" / "actions.csv", "action");
@@ -65,7 +67,7 @@ void replayReproducesTheRecording(const std::string& format) {
   const auto frames = column(d / "rec" / "poses.csv", "frame");
   EXPECT_EQ(frames.size(), recorded.size() + 1);  // the last frame has no action
 
-  const auto p = run(kRun + " --model " + kModel + " --recording " + rec + " --out " + out + " --strict");
+  const auto p = run(kRun + " --model " + model + " --recording " + rec + " --out " + out + " --strict");
   ASSERT_EQ(p.exit_code, 0) << p.output;
   const std::string n = std::to_string(recorded.size());
   EXPECT_NE(p.output.find("recorded actions: " + n + " of " + n + " reproduced"), std::string::npos) << p.output;
@@ -95,6 +97,24 @@ TEST(DrqnRun, HelpExitsZero) {
 
 TEST(DrqnRun, ReplayOfPcdRecordingReproducesTheActions) { replayReproducesTheRecording("pcd"); }
 TEST(DrqnRun, ReplayOfDepthPngRecordingReproducesTheActions) { replayReproducesTheRecording("png"); }
+// The shipped weights with waypoint steering in their metadata: drqn-sim record and the
+// Navigator steer them alike.
+TEST(DrqnRun, ReplayOfAModelSteeredByWaypointsReproducesTheActions) {
+  namespace nav = drqn::nav;
+  namespace rl = drqn::rl;
+  const fs::path d = freshDir("waypoint_model");
+  const rl::Container c = rl::readContainer(kModel, rl::FileKind::Model);
+  std::string metadata = c.metadata;
+  if (metadata.find("waypoints=1") == std::string::npos) {
+    nav::WaypointConfig w;
+    w.enabled = true;
+    metadata += nav::waypointMetadata(w);
+  }
+  const std::string model = (d / "steered.bin").string();
+  rl::saveModel(rl::loadModel(kModel), model, metadata);
+  ASSERT_TRUE(nav::ModelPolicy::load(model).info().waypoints.enabled);
+  replayReproducesTheRecording("pcd", model);
+}
 
 // A user's folder: no recording.yaml, no actions.csv, stamps and a dropped frame of their own.
 TEST(DrqnRun, UserFolderWithGoalOnTheCommandLine) {
