@@ -123,6 +123,16 @@ TEST(Configs, SecondFineTuningDiffersFromTheFirstOnlyWhereItSays) {
   EXPECT_EQ(fs::path(ft2.train.init_model), (kConfigs / "../models/drqn-ft1.bin").lexically_normal());
 }
 
+TEST(Configs, ThirdFineTuningAddsTheWaypointsToTheSecond) {
+  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft3 = load("cpu-finetune3.yaml");
+  EXPECT_EQ(differences(ft2, ft3),
+            (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model", "waypoints.enabled"}));
+  EXPECT_TRUE(ft3.waypoints.enabled);
+  EXPECT_TRUE(ft3.waypoints.memory);
+  EXPECT_EQ(ft3.seed, 2u);
+  EXPECT_EQ(fs::path(ft3.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
+}
+
 TEST(Configs, ComparisonNetworksAreTheMethods) {
   const auto dqn3 = load("dqn3.yaml").networkConfig();
   EXPECT_EQ(dqn3.frames_per_step, 3);
