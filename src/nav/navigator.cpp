@@ -210,7 +210,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "turn_in_place_deg", "velocity_source", "limits"});
+                    "turn_in_place_deg", "velocity_source", "limits", "waypoints"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -292,6 +292,18 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
                            lineOf(n["velocity_source"]));
     }
   }
+  if (n["waypoints"]) {
+    const std::string s = read<std::string>(n["waypoints"], "waypoints");
+    if (s == "model") {
+      c.waypoints = Waypoints::Model;
+    } else if (s == "on") {
+      c.waypoints = Waypoints::On;
+    } else if (s == "off") {
+      c.waypoints = Waypoints::Off;
+    } else {
+      throw NavigatorError("navigator config: waypoints: '" + s + "' is not model, on or off" + lineOf(n["waypoints"]));
+    }
+  }
   if (const YAML::Node l = n["limits"]) {
     checkKeys(l, "limits", {"stale_odometry", "stale_cloud", "max_frame_gap", "max_pose_jump", "max_yaw_jump_deg"});
     if (l["stale_odometry"]) c.stale_odometry_s = readFinite(l["stale_odometry"], "limits.stale_odometry");
@@ -367,6 +379,7 @@ std::string NavigatorConfig::toYaml() const {
     << "goal_tolerance: " << num(goal_tolerance_m) << "\n"
     << "turn_in_place_deg: " << num(turn_in_place_rad * 180.0 / M_PI) << "\n"
     << "velocity_source: " << (velocity_source == VelocitySource::Odometry ? "odometry" : "command") << "\n"
+    << "waypoints: " << (waypoints == Waypoints::On ? "on" : waypoints == Waypoints::Off ? "off" : "model") << "\n"
     << "limits:\n"
     << "  stale_odometry: " << num(stale_odometry_s) << "\n  stale_cloud: " << num(stale_cloud_s)
     << "\n  max_frame_gap: " << num(max_frame_gap_s) << "\n  max_pose_jump: " << num(max_pose_jump_m)
@@ -404,8 +417,11 @@ struct Navigator::Impl {
 
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
       : cfg(c), policy(std::move(p)), perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {
-    if (policy.info().waypoints.enabled) {
-      nav::WaypointConfig w = policy.info().waypoints;
+    const bool steer = c.waypoints == NavigatorConfig::Waypoints::On ||
+                       (c.waypoints == NavigatorConfig::Waypoints::Model && policy.info().waypoints.enabled);
+    if (steer) {
+      nav::WaypointConfig w = policy.info().waypoints;  // the model's planner keys, or the defaults
+      w.enabled = true;
       w.period_s = c.period_s;
       steering.emplace(w, c.costmap);
     }

@@ -45,12 +45,12 @@ struct Episode {
 // The environment driven by nav::ModelPolicy: the reference. A model trained with waypoints
 // is steered by the environment's true heading (the Navigator's odometry yaw).
 Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
-                   bool* steered = nullptr) {
+                   bool* steered = nullptr, bool force_steering = false) {
   sim::Env env(cfg);
   nav::ModelPolicy policy = nav::ModelPolicy::load(model);
   policy.reset();
   std::optional<nav::WaypointSteering> steering;
-  if (policy.info().waypoints.enabled) steering.emplace(policy.info().waypoints, cfg.costmap);
+  if (policy.info().waypoints.enabled || force_steering) steering.emplace(policy.info().waypoints, cfg.costmap);
   sim::Observation obs = env.reset(seed);
   Episode e;
   for (int k = 0; k < max_steps; ++k) {
@@ -81,9 +81,12 @@ Odometry odometryOf(const sim::Env& env) {
 // The environment driven by the Navigator fed with the environment's camera clouds and poses.
 // Checks the costmap image against the environment's at every step.
 Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
-                         NavStatus* last_status = nullptr) {
+                         NavStatus* last_status = nullptr,
+                         NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model) {
   sim::Env env(cfg);
-  Navigator nav(model, NavigatorConfig::fromEnv(cfg));
+  NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  nc.waypoints = waypoints;
+  Navigator nav(model, nc);
   env.reset(seed);
   const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
   Episode e;
@@ -136,6 +139,20 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithWaypoints) {
     EXPECT_EQ(got.actions, ref.actions);
   }
   EXPECT_TRUE(steered) << "no waypoint differed from the goal: the test would not notice a missing steering";
+  // The same weights without the metadata: `waypoints: off` drives the steered model toward the
+  // goal itself, `waypoints: on` steers the plain one.
+  const std::string plain = tinyModel("drqn_plain", rl::drqnConfig(), 13);
+  bool differs = false;
+  for (std::uint64_t seed : {3u, 6u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Episode unsteered = closedLoop(cfg, plain, seed, 60);
+    const Episode forced = closedLoop(cfg, plain, seed, 60, nullptr, /*force_steering=*/true);
+    differs = differs || forced.actions != unsteered.actions;
+    EXPECT_EQ(throughNavigator(cfg, model, seed, 60, nullptr, NavigatorConfig::Waypoints::Off).actions,
+              unsteered.actions);
+    EXPECT_EQ(throughNavigator(cfg, plain, seed, 60, nullptr, NavigatorConfig::Waypoints::On).actions, forced.actions);
+  }
+  EXPECT_TRUE(differs) << "steering changed no action";
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

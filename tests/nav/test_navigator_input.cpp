@@ -321,6 +321,7 @@ TEST(NavigatorConfigYaml, UnknownKeysAndBadValuesAreNamed) {
   EXPECT_TRUE(contains(configError("{limits: {stale_odometry: -1}}"), "limits.stale_odometry"));
   EXPECT_TRUE(contains(configError("{goal_tolerance: fast}"), "goal_tolerance"));
   EXPECT_TRUE(contains(configError("{velocity_source: gps}"), "velocity_source"));
+  EXPECT_TRUE(contains(configError("{waypoints: yes}"), "waypoints"));
   EXPECT_TRUE(contains(configError("{costmap: {size: -6}}"), "costmap"));
   EXPECT_TRUE(contains(configError("{pipeline: {leaf: 0}}"), "pipeline"));
   EXPECT_TRUE(contains(configError("{camera: {mount: {tilt: 3}}}"), "camera.mount"));
@@ -378,6 +379,7 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   NavigatorConfig c = NavigatorConfig::fromEnv(env);
   c.max_yaw_jump_rad = 0.4;
   c.velocity_source = NavigatorConfig::VelocitySource::Command;
+  c.waypoints = NavigatorConfig::Waypoints::On;
   const NavigatorConfig b = NavigatorConfig::fromYaml(YAML::Load(c.toYaml()));
   EXPECT_EQ(b.toYaml(), c.toYaml());
   EXPECT_EQ(b.intrinsics.fx, c.intrinsics.fx);
@@ -388,6 +390,7 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   EXPECT_EQ(b.pipeline.sor_std, 0.7);
   EXPECT_TRUE(b.costmap.decay);
   EXPECT_EQ(b.velocity_source, NavigatorConfig::VelocitySource::Command);
+  EXPECT_EQ(b.waypoints, NavigatorConfig::Waypoints::On);
   EXPECT_NEAR(b.max_yaw_jump_rad, 0.4, 1e-15);
   EXPECT_EQ(b.camera().width, 80);
   EXPECT_EQ(b.frame_stack, 3);

@@ -107,6 +107,11 @@ struct NavigatorConfig {
   /// the previous frame, plus these margins, is a PoseJump.
   double max_pose_jump_m = 0.3;
   double max_yaw_jump_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  /// Steering by the waypoint planner (docs/waypoints.md) [waypoints]: Model (`model`) as the
+  /// model's metadata says (`waypoints=1`), On (`on`) for any model (with the model's planner
+  /// keys if it has them, else the defaults), Off (`off`) never.
+  enum class Waypoints { Model, On, Off };
+  Waypoints waypoints = Waypoints::Model;
 
   /// The depth camera model of the costmap's clearing: size, a field of view enclosing every
   /// pixel's ray, valid range, mount.
