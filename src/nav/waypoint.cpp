@@ -102,7 +102,7 @@ WaypointPlanner::WaypointPlanner(const WaypointConfig& config, int cells, double
       } else {
         cost = static_cast<float>(config_.clearance_cost * (1.0 - (d - config_.inflation_m) / config_.clearance_m));
       }
-      inflation_.push_back({dr, dc, 0});
+      inflation_.push_back({dr, dc});
       inflation_cost_.push_back(cost);
     }
   }

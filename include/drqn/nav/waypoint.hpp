@@ -91,7 +91,7 @@ class WaypointPlanner {
   std::vector<std::uint8_t> near_obstacle_;  // within an obstacle's bands
   std::vector<double> dist_;
   std::vector<int> parent_;
-  std::vector<std::array<int, 3>> inflation_;  // (dr, dc, 0 blocked / 1.. clearance step) offsets
+  std::vector<std::array<int, 2>> inflation_;  // (dr, dc) offsets within the bands, with their costs:
   std::vector<float> inflation_cost_;
 };
 
