@@ -2,6 +2,7 @@
 // random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/policy.hpp"
 #include "drqn/nav/waypoint.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/version.hpp"
@@ -56,6 +57,8 @@ int main(int argc, char** argv) {
   bool no_noise = false, quiet = false, shield = false, no_shield = false, waypoints = false, no_waypoints = false;
   nav::ShieldConfig shield_config;
   nav::WaypointConfig waypoint_config;
+  nav::RecoveryConfig recovery_config;
+  std::string recovery_policy = "dwa";
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
@@ -100,6 +103,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
                "waypoints: plan on the newest costmap alone instead of the episode's map");
+  app.add_flag("--recovery", recovery_config.enabled,
+               "hand the wheel to a fallback controller while the goal distance stalls (docs/recovery.md)");
+  app.add_option("--recovery-controller", recovery_policy, "recovery: the fallback controller (DWA with its defaults, or straight to the goal)")
+      ->check(CLI::IsMember({"greedy", "dwa"}))
+      ->capture_default_str();
+  app.add_option("--recovery-window", recovery_config.window_steps,
+                 "recovery: steps over which the goal distance must fall by --recovery-progress")
+      ->capture_default_str();
+  app.add_option("--recovery-progress", recovery_config.progress_m, "recovery: progress expected per window, m")
+      ->capture_default_str();
+  app.add_option("--recovery-steps", recovery_config.fallback_steps, "recovery: steps the fallback drives once stuck")
+      ->capture_default_str();
   app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
   app.add_flag("--quiet", quiet, "no progress line");
   try {
@@ -160,6 +175,15 @@ int main(int argc, char** argv) {
       waypoint_config.blocked_cost = trained.blocked_cost;
       waypoint_config.world_size_m = trained.world_size_m;
       waypoints = true;
+    }
+    if (!recovery_config.enabled && (app.count("--recovery-controller") + app.count("--recovery-window") +
+                                     app.count("--recovery-progress") + app.count("--recovery-steps")) > 0)
+      throw nav::Error("the --recovery-* options need --recovery");
+    if (recovery_config.enabled) {
+      recovery_config.controller =
+          recovery_policy == "dwa" ? nav::RecoveryConfig::Controller::Dwa : nav::RecoveryConfig::Controller::Greedy;
+      policy = std::make_unique<nav::RecoveryPolicy>(std::move(policy), nav::makeRecoveryController(recovery_config, base.costmap),
+                                                     recovery_config);
     }
     waypoint_config.enabled = waypoints;
     waypoint_config.period_s = base.robot.period_s;
@@ -253,7 +277,12 @@ int main(int argc, char** argv) {
     char waypoint_text[96] = "";
     if (waypoints)
       std::snprintf(waypoint_text, sizeof waypoint_text, " (waypoints: lookahead %g m)", waypoint_config.lookahead_m);
-    std::cout << "policy: " << policy_text << shield_text << waypoint_text
+    char recovery_text[128] = "";
+    if (recovery_config.enabled)
+      std::snprintf(recovery_text, sizeof recovery_text, " (recovery: %s after %d steps without %g m of progress, %d steps)",
+                    recovery_policy.c_str(), recovery_config.window_steps, recovery_config.progress_m,
+                    recovery_config.fallback_steps);
+    std::cout << "policy: " << policy_text << shield_text << waypoint_text << recovery_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);

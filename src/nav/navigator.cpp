@@ -181,6 +181,11 @@ void NavigatorConfig::validate() const {
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: costmap: ") + e.what());
   }
+  try {
+    recovery.validate();
+  } catch (const std::exception& e) {
+    throw NavigatorError(std::string("navigator config: ") + e.what());
+  }
   for (double v : {mount.x_m, mount.y_m, mount.z_m, mount.roll_rad, mount.pitch_rad, mount.yaw_rad}) {
     if (!std::isfinite(v)) throw NavigatorError("navigator config: camera.mount: a value is not finite");
   }
@@ -210,7 +215,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "turn_in_place_deg", "velocity_source", "limits", "waypoints"});
+                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "recovery"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -304,6 +309,13 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
       throw NavigatorError("navigator config: waypoints: '" + s + "' is not model, on or off" + lineOf(n["waypoints"]));
     }
   }
+  if (const YAML::Node r = n["recovery"]) {
+    try {
+      c.recovery = nav::RecoveryConfig::fromYaml(r);
+    } catch (const nav::Error& e) {
+      throw NavigatorError(std::string("navigator config: ") + e.what());
+    }
+  }
   if (const YAML::Node l = n["limits"]) {
     checkKeys(l, "limits", {"stale_odometry", "stale_cloud", "max_frame_gap", "max_pose_jump", "max_yaw_jump_deg"});
     if (l["stale_odometry"]) c.stale_odometry_s = readFinite(l["stale_odometry"], "limits.stale_odometry");
@@ -380,6 +392,10 @@ std::string NavigatorConfig::toYaml() const {
     << "turn_in_place_deg: " << num(turn_in_place_rad * 180.0 / M_PI) << "\n"
     << "velocity_source: " << (velocity_source == VelocitySource::Odometry ? "odometry" : "command") << "\n"
     << "waypoints: " << (waypoints == Waypoints::On ? "on" : waypoints == Waypoints::Off ? "off" : "model") << "\n"
+    << "recovery:\n"
+    << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
+    << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
+    << "\n  controller: " << nav::toString(recovery.controller) << "\n"
     << "limits:\n"
     << "  stale_odometry: " << num(stale_odometry_s) << "\n  stale_cloud: " << num(stale_cloud_s)
     << "\n  max_frame_gap: " << num(max_frame_gap_s) << "\n  max_pose_jump: " << num(max_pose_jump_m)
@@ -414,6 +430,9 @@ struct Navigator::Impl {
   // A model trained steered by waypoints is steered the same way, on a map around the goal.
   std::optional<nav::WaypointSteering> steering;
   double steering_goal_x = 0.0, steering_goal_y = 0.0;
+  // Recovery: the straight-to-goal controller while the goal distance stalls.
+  std::optional<nav::StallMonitor> stall;
+  std::unique_ptr<nav::Policy> fallback;
 
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
       : cfg(c), policy(std::move(p)), perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {
@@ -425,12 +444,17 @@ struct Navigator::Impl {
       w.period_s = c.period_s;
       steering.emplace(w, c.costmap);
     }
+    if (c.recovery.enabled) {
+      stall.emplace(c.recovery);
+      fallback = nav::makeRecoveryController(c.recovery, c.costmap);
+    }
   }
 
   void clear() {
     perception.reset();
     policy.reset();
     if (steering) steering->reset();
+    if (stall) stall->reset(), fallback->reset();
     has_last = false;
     last_command = {};
     aligning = true;
@@ -572,6 +596,12 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
       m.steering->steer(obs, odom.yaw);
     }
     int a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
+    const int fallback_action = m.fallback ? m.fallback->act(obs) : -1;  // sees every frame, as the model
+    if (m.stall && m.stall->step(obs.state[0])) {
+      a = fallback_action;
+      d.recovering = true;
+      note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
+    }
     d.ms_policy = msSince(tp);
     if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {
       a = d.goal_bearing_rad > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal

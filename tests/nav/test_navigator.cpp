@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -44,13 +45,22 @@ struct Episode {
 
 // The environment driven by nav::ModelPolicy: the reference. A model trained with waypoints
 // is steered by the environment's true heading (the Navigator's odometry yaw).
+// With `recovery`, nav::RecoveryPolicy with the configured fallback acts; `recoveries`
+// receives its count of take-overs.
 Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
-                   bool* steered = nullptr, bool force_steering = false) {
+                   bool* steered = nullptr, bool force_steering = false,
+                   const nav::RecoveryConfig* recovery = nullptr, int* recoveries = nullptr) {
   sim::Env env(cfg);
-  nav::ModelPolicy policy = nav::ModelPolicy::load(model);
-  policy.reset();
+  nav::ModelPolicy model_policy = nav::ModelPolicy::load(model);
   std::optional<nav::WaypointSteering> steering;
-  if (policy.info().waypoints.enabled || force_steering) steering.emplace(policy.info().waypoints, cfg.costmap);
+  if (model_policy.info().waypoints.enabled || force_steering)
+    steering.emplace(model_policy.info().waypoints, cfg.costmap);
+  std::unique_ptr<nav::Policy> owned = std::make_unique<nav::ModelPolicy>(std::move(model_policy));
+  if (recovery)
+    owned = std::make_unique<nav::RecoveryPolicy>(std::move(owned), nav::makeRecoveryController(*recovery, cfg.costmap),
+                                                  *recovery);
+  nav::Policy& policy = *owned;
+  policy.reset();
   sim::Observation obs = env.reset(seed);
   Episode e;
   for (int k = 0; k < max_steps; ++k) {
@@ -69,6 +79,7 @@ Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uin
       break;
     }
   }
+  if (recoveries) *recoveries = recovery ? dynamic_cast<const nav::RecoveryPolicy&>(policy).recoveries() : 0;
   return e;
 }
 
@@ -82,10 +93,13 @@ Odometry odometryOf(const sim::Env& env) {
 // Checks the costmap image against the environment's at every step.
 Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
                          NavStatus* last_status = nullptr,
-                         NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model) {
+                         NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model,
+                         const nav::RecoveryConfig* recovery = nullptr, int* recovering_steps = nullptr) {
   sim::Env env(cfg);
   NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
   nc.waypoints = waypoints;
+  if (recovery) nc.recovery = *recovery;
+  if (recovering_steps) *recovering_steps = 0;
   Navigator nav(model, nc);
   env.reset(seed);
   const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
@@ -101,6 +115,7 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
     EXPECT_EQ(sim::actionVelocity(r.diag.action).v_mps, r.command.v);
     EXPECT_EQ(sim::actionVelocity(r.diag.action).w_radps, r.command.omega);
     e.actions.push_back(r.diag.action);
+    if (recovering_steps && r.diag.recovering) ++*recovering_steps;
     const sim::StepResult s = env.step(r.diag.action);
     e.success = s.info.success;
     e.collision = s.info.collision;
@@ -153,6 +168,37 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithWaypoints) {
     EXPECT_EQ(throughNavigator(cfg, plain, seed, 60, nullptr, NavigatorConfig::Waypoints::On).actions, forced.actions);
   }
   EXPECT_TRUE(differs) << "steering changed no action";
+}
+
+// With recovery on, the Navigator hands the wheel to the fallback controller (DWA, then the
+// straight-to-goal one) on the same steps as nav::RecoveryPolicy in the closed loop (an
+// untrained network stalls often).
+TEST(Navigator, SameActionsAsTheEnvironmentWithRecovery) {
+  const std::string model = tinyModel("drqn_recovery", rl::drqnConfig(), 17);
+  const sim::EnvConfig cfg = randomFamily(4);
+  nav::RecoveryConfig rc;
+  rc.enabled = true;
+  rc.window_steps = 10;
+  rc.fallback_steps = 5;
+  int total = 0, total_steps = 0;
+  bool differs = false;
+  for (std::uint64_t seed : {3u, 6u}) {
+    rc.controller = seed == 3u ? nav::RecoveryConfig::Controller::Dwa : nav::RecoveryConfig::Controller::Greedy;
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", controller " + nav::toString(rc.controller));
+    int recoveries = 0, recovering_steps = 0;
+    const Episode ref = closedLoop(cfg, model, seed, 80, nullptr, false, &rc, &recoveries);
+    const Episode got = throughNavigator(cfg, model, seed, 80, nullptr, NavigatorConfig::Waypoints::Model, &rc,
+                                         &recovering_steps);
+    ASSERT_GT(ref.actions.size(), 5u);
+    EXPECT_EQ(got.actions, ref.actions);
+    EXPECT_EQ(got.success, ref.success);
+    differs = differs || closedLoop(cfg, model, seed, 80).actions != ref.actions;
+    total += recoveries;
+    total_steps += recovering_steps;
+  }
+  EXPECT_GT(total, 0) << "no stall: the test would not notice a missing recovery";
+  EXPECT_GT(total_steps, 0) << "the Navigator never reported recovering";
+  EXPECT_TRUE(differs) << "recovery changed no action";
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

@@ -322,6 +322,9 @@ TEST(NavigatorConfigYaml, UnknownKeysAndBadValuesAreNamed) {
   EXPECT_TRUE(contains(configError("{goal_tolerance: fast}"), "goal_tolerance"));
   EXPECT_TRUE(contains(configError("{velocity_source: gps}"), "velocity_source"));
   EXPECT_TRUE(contains(configError("{waypoints: yes}"), "waypoints"));
+  EXPECT_TRUE(contains(configError("{recovery: {window: 0}}"), "window"));
+  EXPECT_TRUE(contains(configError("{recovery: {controller: teleop}}"), "teleop"));
+  EXPECT_TRUE(contains(configError("{recovery: {patience: 3}}"), "patience"));
   EXPECT_TRUE(contains(configError("{costmap: {size: -6}}"), "costmap"));
   EXPECT_TRUE(contains(configError("{pipeline: {leaf: 0}}"), "pipeline"));
   EXPECT_TRUE(contains(configError("{camera: {mount: {tilt: 3}}}"), "camera.mount"));
@@ -380,6 +383,10 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   c.max_yaw_jump_rad = 0.4;
   c.velocity_source = NavigatorConfig::VelocitySource::Command;
   c.waypoints = NavigatorConfig::Waypoints::On;
+  c.recovery.enabled = true;
+  c.recovery.window_steps = 31;
+  c.recovery.progress_m = 0.45;
+  c.recovery.controller = nav::RecoveryConfig::Controller::Greedy;
   const NavigatorConfig b = NavigatorConfig::fromYaml(YAML::Load(c.toYaml()));
   EXPECT_EQ(b.toYaml(), c.toYaml());
   EXPECT_EQ(b.intrinsics.fx, c.intrinsics.fx);
@@ -391,6 +398,10 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   EXPECT_TRUE(b.costmap.decay);
   EXPECT_EQ(b.velocity_source, NavigatorConfig::VelocitySource::Command);
   EXPECT_EQ(b.waypoints, NavigatorConfig::Waypoints::On);
+  EXPECT_TRUE(b.recovery.enabled);
+  EXPECT_EQ(b.recovery.window_steps, 31);
+  EXPECT_EQ(b.recovery.progress_m, 0.45);
+  EXPECT_EQ(b.recovery.controller, nav::RecoveryConfig::Controller::Greedy);
   EXPECT_NEAR(b.max_yaw_jump_rad, 0.4, 1e-15);
   EXPECT_EQ(b.camera().width, 80);
   EXPECT_EQ(b.frame_stack, 3);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "drqn/costmap/types.hpp"
+#include "drqn/nav/recovery.hpp"
 #include "drqn/pointcloud/camera.hpp"
 #include "drqn/pointcloud/pipeline.hpp"
 
@@ -69,6 +70,8 @@ struct CameraIntrinsics {
 ///   goal_tolerance: 0.3                  # m
 ///   turn_in_place_deg: 90                # a new goal farther off the heading: turn in place first
 ///   velocity_source: odometry            # or `command`: which (v, ω) the model sees
+///   waypoints: model                     # or `on` / `off`: steering by the waypoint planner
+///   recovery: {enabled: false, window: 25, progress: 0.3, steps: 15}
 ///   limits:   {stale_odometry: 0.5, stale_cloud: 0.5, max_frame_gap: 1.0,
 ///              max_pose_jump: 0.3, max_yaw_jump_deg: 30}
 /// fx/fy (with optional cx/cy, default the image centre) and hfov_deg/vfov_deg are
@@ -112,6 +115,10 @@ struct NavigatorConfig {
   /// keys if it has them, else the defaults), Off (`off`) never.
   enum class Waypoints { Model, On, Off };
   Waypoints waypoints = Waypoints::Model;
+  /// [recovery] {enabled, window, progress, steps} (docs/recovery.md): while the goal distance
+  /// stalls, the straight-to-goal controller (toward the waypoint when steered) drives instead
+  /// of the model. Off by default.
+  nav::RecoveryConfig recovery;
 
   /// The depth camera model of the costmap's clearing: size, a field of view enclosing every
   /// pixel's ray, valid range, mount.
@@ -174,6 +181,7 @@ struct NavDiagnostics {
   double goal_bearing_rad = 0;        ///< goal direction in the robot frame, left positive
   int dropped_frames = 0;             ///< frames missing before this one (from the stamp gap and period)
   bool history_restarted = false;     ///< the frame gap exceeded max_frame_gap_s
+  bool recovering = false;            ///< the recovery controller chose the action, not the model
   double ms_filter = 0, ms_costmap = 0, ms_policy = 0, ms_total = 0;  ///< wall time of this update
 };
 

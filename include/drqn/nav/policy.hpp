@@ -2,6 +2,7 @@
 /// the straight-to-goal heuristic (how hard is a scenario?) and scripted action lists.
 #pragma once
 
+#include "drqn/nav/recovery.hpp"
 #include "drqn/nav/shield.hpp"
 #include "drqn/nav/waypoint.hpp"
 #include "drqn/rl/network.hpp"
@@ -150,6 +151,37 @@ class WaypointPolicy : public Policy {
   std::unique_ptr<Policy> inner_;
   WaypointSteering steering_;
 };
+
+/// Acts with `primary` until the goal distance (observation.state[0]) has fallen by less than
+/// progress_m over window_steps steps, then with `fallback` for fallback_steps steps, and so
+/// on. Both policies see every observation (a recurrent primary keeps its frame history while
+/// the fallback drives); only the active one's action is returned. Deterministic.
+class RecoveryPolicy : public Policy {
+ public:
+  /// Throws Error for a bad config or a null policy.
+  RecoveryPolicy(std::unique_ptr<Policy> primary, std::unique_ptr<Policy> fallback, const RecoveryConfig& config);
+  RecoveryPolicy(const RecoveryPolicy& other);
+
+  void reset() override;
+  int act(const sim::Observation& observation) override;
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<RecoveryPolicy>(*this); }
+  std::string name() const override { return primary_->name() + "+recovery"; }
+
+  const RecoveryConfig& config() const { return monitor_.config(); }
+  const Policy& primary() const { return *primary_; }
+  const Policy& fallback() const { return *fallback_; }
+  /// Whether the last act() returned the fallback's action.
+  bool recovering() const { return monitor_.recovering(); }
+  /// Number of times the fallback took over in this episode.
+  int recoveries() const { return monitor_.recoveries(); }
+
+ private:
+  std::unique_ptr<Policy> primary_, fallback_;
+  StallMonitor monitor_;
+};
+
+/// The fallback controller `config.controller` names, on costmaps of geometry `map`.
+std::unique_ptr<Policy> makeRecoveryController(const RecoveryConfig& config, const costmap::CostmapConfig& map);
 
 /// The rl view of the newest map of an observation (borrowed pointers into it).
 rl::Frame newestFrame(const sim::Observation& observation, int map_rows, int map_cols);

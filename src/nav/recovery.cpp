@@ -1,0 +1,118 @@
+#include "drqn/nav/recovery.hpp"
+
+#include "drqn/nav/dwa.hpp"
+#include "drqn/nav/policy.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace drqn::nav {
+
+void RecoveryConfig::validate() const {
+  auto fail = [](const char* field, double v, const char* why) {
+    std::ostringstream os;
+    os << "recovery config: " << field << " = " << v << " " << why;
+    throw Error(os.str());
+  };
+  if (window_steps < 1 || window_steps > 10000) fail("window", window_steps, "must be in [1, 10000] steps");
+  if (!std::isfinite(progress_m) || progress_m <= 0 || progress_m > 100) fail("progress", progress_m, "must be in (0, 100] m");
+  if (fallback_steps < 1 || fallback_steps > 10000) fail("steps", fallback_steps, "must be in [1, 10000] steps");
+}
+
+RecoveryConfig RecoveryConfig::fromYaml(const YAML::Node& node) {
+  RecoveryConfig c;
+  if (!node || node.IsNull()) return c;
+  if (!node.IsMap()) throw Error("recovery config: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    try {
+      if (key == "enabled") {
+        c.enabled = kv.second.as<bool>();
+      } else if (key == "window") {
+        c.window_steps = kv.second.as<int>();
+      } else if (key == "progress") {
+        c.progress_m = kv.second.as<double>();
+      } else if (key == "steps") {
+        c.fallback_steps = kv.second.as<int>();
+      } else if (key == "controller") {
+        const auto v = kv.second.as<std::string>();
+        if (v == "dwa") {
+          c.controller = RecoveryConfig::Controller::Dwa;
+        } else if (v == "greedy") {
+          c.controller = RecoveryConfig::Controller::Greedy;
+        } else {
+          throw Error("recovery config: controller '" + v + "' is not dwa or greedy (line " +
+                      std::to_string(kv.second.Mark().line + 1) + ")");
+        }
+      } else {
+        throw Error("recovery config: unknown key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) +
+                    ")");
+      }
+    } catch (const YAML::Exception&) {
+      throw Error("recovery config: key '" + key + "' has a bad value (line " +
+                  std::to_string(kv.second.Mark().line + 1) + ")");
+    }
+  }
+  c.validate();
+  return c;
+}
+
+const char* toString(RecoveryConfig::Controller controller) {
+  return controller == RecoveryConfig::Controller::Dwa ? "dwa" : "greedy";
+}
+
+std::unique_ptr<Policy> makeRecoveryController(const RecoveryConfig& config, const costmap::CostmapConfig& map) {
+  if (config.controller == RecoveryConfig::Controller::Dwa) return std::make_unique<DwaPolicy>(DwaConfig{}, map);
+  return std::make_unique<GreedyGoalPolicy>();
+}
+
+StallMonitor::StallMonitor(const RecoveryConfig& config) : config_(config) { config_.validate(); }
+
+void StallMonitor::reset() {
+  distances_.clear();
+  fallback_left_ = 0;
+  recovering_ = false;
+  recoveries_ = 0;
+}
+
+bool StallMonitor::step(double goal_distance_m) {
+  if (fallback_left_ > 0) {
+    --fallback_left_;
+    return recovering_ = true;
+  }
+  distances_.push_back(goal_distance_m);
+  const std::size_t n = static_cast<std::size_t>(config_.window_steps) + 1;  // the window's two ends
+  if (distances_.size() > n) distances_.pop_front();
+  if (distances_.size() == n && distances_.front() - distances_.back() < config_.progress_m) {
+    distances_.clear();
+    fallback_left_ = config_.fallback_steps - 1;
+    ++recoveries_;
+    return recovering_ = true;
+  }
+  return recovering_ = false;
+}
+
+RecoveryPolicy::RecoveryPolicy(std::unique_ptr<Policy> primary, std::unique_ptr<Policy> fallback,
+                               const RecoveryConfig& config)
+    : primary_(std::move(primary)), fallback_(std::move(fallback)), monitor_(config) {
+  if (!primary_ || !fallback_) throw Error("recovery policy: no primary or no fallback policy");
+}
+
+RecoveryPolicy::RecoveryPolicy(const RecoveryPolicy& other)
+    : primary_(other.primary_->clone()), fallback_(other.fallback_->clone()), monitor_(other.monitor_) {}
+
+void RecoveryPolicy::reset() {
+  primary_->reset();
+  fallback_->reset();
+  monitor_.reset();
+}
+
+int RecoveryPolicy::act(const sim::Observation& observation) {
+  const int main_action = primary_->act(observation);
+  const int fallback_action = fallback_->act(observation);
+  return monitor_.step(observation.state[0]) ? fallback_action : main_action;
+}
+
+}  // namespace drqn::nav
