@@ -134,7 +134,8 @@ int main(int argc, char** argv) {
     if (no_noise) base.noise.enabled = false;
     std::unique_ptr<nav::Policy> policy;
     if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
-    if (!dwa_config_path.empty() && policy_name != "dwa") throw nav::Error("--dwa-config needs --policy dwa");
+    if (!dwa_config_path.empty() && policy_name != "dwa" && !(recovery_config.enabled && recovery_policy == "dwa"))
+      throw nav::Error("--dwa-config needs --policy dwa or --recovery (with its DWA controller)");
     if (policy_name == "greedy") {
       if (!model_path.empty()) throw nav::Error("--model and --policy greedy exclude each other");
       policy = std::make_unique<nav::GreedyGoalPolicy>();
@@ -182,8 +183,11 @@ int main(int argc, char** argv) {
     if (recovery_config.enabled) {
       recovery_config.controller =
           recovery_policy == "dwa" ? nav::RecoveryConfig::Controller::Dwa : nav::RecoveryConfig::Controller::Greedy;
-      policy = std::make_unique<nav::RecoveryPolicy>(std::move(policy), nav::makeRecoveryController(recovery_config, base.costmap),
-                                                     recovery_config);
+      std::unique_ptr<nav::Policy> controller =
+          recovery_policy == "dwa" && !dwa_config_path.empty()
+              ? std::make_unique<nav::DwaPolicy>(nav::DwaConfig::load(dwa_config_path), base.costmap)
+              : nav::makeRecoveryController(recovery_config, base.costmap);
+      policy = std::make_unique<nav::RecoveryPolicy>(std::move(policy), std::move(controller), recovery_config);
     }
     waypoint_config.enabled = waypoints;
     waypoint_config.period_s = base.robot.period_s;

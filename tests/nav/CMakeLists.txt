@@ -21,3 +21,11 @@ if(TARGET drqn-train AND TARGET drqn-eval AND TARGET drqn-plot)
            COMMAND bash -c "rm -rf '${budget_dir}' && mkdir -p '${budget_dir}/drqn' && echo 'env_steps: 48' > '${budget_dir}/drqn/trainer_state.yaml' && bash '${PROJECT_SOURCE_DIR}/tools/compare.sh' --out '${budget_dir}' --build '${PROJECT_BINARY_DIR}' --episodes 1 drqn-no-lstm 2> '${budget_dir}.log' && grep -q 'budget: 48 ' '${budget_dir}.log' && grep -qx 'env_steps: 48' '${budget_dir}/drqn-no-lstm/trainer_state.yaml' && test -s '${budget_dir}/drqn-no-lstm/scenarios.json'")
   set_tests_properties(compare_budget PROPERTIES LABELS slow TIMEOUT 900)
 endif()
+# drqn-eval with the main job's controller on the shipped model (two episodes), and the
+# recovery options' error without --recovery.
+if(TARGET drqn-eval)
+  set(eval_dir ${PROJECT_BINARY_DIR}/test-eval-recovery)
+  add_test(NAME eval_recovery
+           COMMAND bash -c "rm -rf '${eval_dir}' && mkdir -p '${eval_dir}' && '$<TARGET_FILE:drqn-eval>' --model '${PROJECT_SOURCE_DIR}/data/models/drqn.bin' --waypoints --recovery --scenario office --episodes 2 --json '${eval_dir}/eval.json' --quiet > '${eval_dir}/out.txt' && grep -q 'recovery: dwa after 25 steps without 0.3 m of progress, 15 steps' '${eval_dir}/out.txt' && grep -q success_rate '${eval_dir}/eval.json' && ! '$<TARGET_FILE:drqn-eval>' --model '${PROJECT_SOURCE_DIR}/data/models/drqn.bin' --recovery-window 10 --scenario office --episodes 1 2> '${eval_dir}/err.txt' && grep -q 'need --recovery' '${eval_dir}/err.txt'")
+  set_tests_properties(eval_recovery PROPERTIES LABELS unit TIMEOUT 300)
+endif()
