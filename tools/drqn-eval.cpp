@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   nav::WaypointConfig waypoint_config;
   nav::RecoveryConfig recovery_config;
   std::string recovery_policy = "dwa";
+  bool recovery_shield = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
@@ -108,6 +109,9 @@ int main(int argc, char** argv) {
   app.add_option("--recovery-controller", recovery_policy, "recovery: the fallback controller (DWA with its defaults, or straight to the goal)")
       ->check(CLI::IsMember({"greedy", "dwa"}))
       ->capture_default_str();
+  app.add_flag("--recovery-shield", recovery_shield,
+               "recovery: the controller also drives when the action shield vetoes the policy's action "
+               "(--shield-horizon, --shield-margin)");
   app.add_option("--recovery-window", recovery_config.window_steps,
                  "recovery: steps over which the goal distance must fall by --recovery-progress")
       ->capture_default_str();
@@ -178,7 +182,8 @@ int main(int argc, char** argv) {
       waypoints = true;
     }
     if (!recovery_config.enabled && (app.count("--recovery-controller") + app.count("--recovery-window") +
-                                     app.count("--recovery-progress") + app.count("--recovery-steps")) > 0)
+                                     app.count("--recovery-progress") + app.count("--recovery-steps") +
+                                     app.count("--recovery-shield")) > 0)
       throw nav::Error("the --recovery-* options need --recovery");
     if (recovery_config.enabled) {
       recovery_config.controller =
@@ -187,7 +192,13 @@ int main(int argc, char** argv) {
           recovery_policy == "dwa" && !dwa_config_path.empty()
               ? std::make_unique<nav::DwaPolicy>(nav::DwaConfig::load(dwa_config_path), base.costmap)
               : nav::makeRecoveryController(recovery_config, base.costmap);
-      policy = std::make_unique<nav::RecoveryPolicy>(std::move(policy), std::move(controller), recovery_config);
+      auto recovery = std::make_unique<nav::RecoveryPolicy>(std::move(policy), std::move(controller), recovery_config);
+      if (recovery_shield) {
+        nav::ShieldConfig sc = shield_config;
+        sc.enabled = true;
+        recovery->setShield(nav::ActionShield(sc, base.costmap, base.robot.body.radius_m), base.costmap);
+      }
+      policy = std::move(recovery);
     }
     waypoint_config.enabled = waypoints;
     waypoint_config.period_s = base.robot.period_s;

@@ -101,18 +101,35 @@ RecoveryPolicy::RecoveryPolicy(std::unique_ptr<Policy> primary, std::unique_ptr<
 }
 
 RecoveryPolicy::RecoveryPolicy(const RecoveryPolicy& other)
-    : primary_(other.primary_->clone()), fallback_(other.fallback_->clone()), monitor_(other.monitor_) {}
+    : primary_(other.primary_->clone()),
+      fallback_(other.fallback_->clone()),
+      monitor_(other.monitor_),
+      shield_(other.shield_),
+      map_cells_(other.map_cells_),
+      vetoes_(other.vetoes_) {}
+
+void RecoveryPolicy::setShield(std::optional<ActionShield> shield, const costmap::CostmapConfig& map) {
+  map.validate();
+  shield_ = std::move(shield);
+  map_cells_ = map.cells();
+}
 
 void RecoveryPolicy::reset() {
   primary_->reset();
   fallback_->reset();
   monitor_.reset();
+  vetoes_ = 0;
 }
 
 int RecoveryPolicy::act(const sim::Observation& observation) {
   const int main_action = primary_->act(observation);
   const int fallback_action = fallback_->act(observation);
-  return monitor_.step(observation.state[0]) ? fallback_action : main_action;
+  if (monitor_.step(observation.state[0])) return fallback_action;
+  if (shield_ && (shield_->unsafe(newestFrame(observation, map_cells_, map_cells_).map) & (1u << main_action))) {
+    ++vetoes_;
+    return fallback_action;
+  }
+  return main_action;
 }
 
 }  // namespace drqn::nav

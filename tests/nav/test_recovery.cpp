@@ -83,6 +83,37 @@ TEST(Recovery, ResetStartsAnEpisodeAndCloneContinuesIndependently) {
   EXPECT_EQ(p.name(), "scripted+recovery");
 }
 
+// An obstacle 0.3-0.4 m ahead: driving straight at 0.6 m/s (action 24) is vetoed, turning in
+// place (action 3) never is.
+TEST(Recovery, WithAShieldAVetoedPrimaryActionIsTheFallbacks) {
+  const costmap::CostmapConfig geometry;
+  ShieldConfig sc;
+  sc.enabled = true;
+  auto observation = [](bool blocked) {
+    sim::Observation o = at(5.0f);
+    o.maps.assign(60 * 60, costmap::FREE);
+    if (blocked)
+      for (int r : {26, 27})
+        for (int c : {29, 30}) o.maps[static_cast<std::size_t>(r * 60 + c)] = costmap::OBSTACLE;
+    return o;
+  };
+  RecoveryPolicy forward(std::make_unique<ScriptedPolicy>(std::vector<int>{24}),
+                         std::make_unique<ScriptedPolicy>(std::vector<int>{3}), config(1000, 0.3, 1));
+  EXPECT_EQ(forward.act(observation(true)), 24);  // no shield: stalls only
+  forward.setShield(ActionShield(sc, geometry, 0.25), geometry);
+  EXPECT_EQ(forward.act(observation(false)), 24);
+  EXPECT_EQ(forward.act(observation(true)), 3);
+  EXPECT_EQ(forward.vetoes(), 1);
+  EXPECT_EQ(forward.clone()->act(observation(true)), 3);
+  forward.reset();
+  EXPECT_EQ(forward.vetoes(), 0);
+  RecoveryPolicy turning(std::make_unique<ScriptedPolicy>(std::vector<int>{3}),
+                         std::make_unique<ScriptedPolicy>(std::vector<int>{24}), config(1000, 0.3, 1));
+  turning.setShield(ActionShield(sc, geometry, 0.25), geometry);
+  EXPECT_EQ(turning.act(observation(true)), 3);
+  EXPECT_EQ(turning.vetoes(), 0);
+}
+
 TEST(Recovery, TheControllerIsTheConfiguredOne) {
   RecoveryConfig c = config(3, 0.3, 2);
   EXPECT_EQ(makeRecoveryController(c, costmap::CostmapConfig{})->name(), "dwa");

@@ -168,16 +168,25 @@ class RecoveryPolicy : public Policy {
   std::string name() const override { return primary_->name() + "+recovery"; }
 
   const RecoveryConfig& config() const { return monitor_.config(); }
+  /// With a shield, a primary action the shield vetoes on the newest map (of geometry `map`) is
+  /// replaced by the fallback's as well (the fallback checks its own motions); nullopt: stalls
+  /// only.
+  void setShield(std::optional<ActionShield> shield, const costmap::CostmapConfig& map = {});
   const Policy& primary() const { return *primary_; }
   const Policy& fallback() const { return *fallback_; }
   /// Whether the last act() returned the fallback's action.
   bool recovering() const { return monitor_.recovering(); }
-  /// Number of times the fallback took over in this episode.
+  /// Number of times the fallback took over in this episode (stalls).
   int recoveries() const { return monitor_.recoveries(); }
+  /// Number of primary actions the shield replaced in this episode.
+  int vetoes() const { return vetoes_; }
 
  private:
   std::unique_ptr<Policy> primary_, fallback_;
   StallMonitor monitor_;
+  std::optional<ActionShield> shield_;
+  int map_cells_ = 60;
+  int vetoes_ = 0;
 };
 
 /// The fallback controller `config.controller` names, on costmaps of geometry `map`.
