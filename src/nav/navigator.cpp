@@ -597,18 +597,19 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     }
     int a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
     const int fallback_action = m.fallback ? m.fallback->act(obs) : -1;  // sees every frame, as the model
-    if (m.stall && m.stall->step(obs.state[0])) {
-      a = fallback_action;
-      d.recovering = true;
-      note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
-    }
     d.ms_policy = msSince(tp);
     if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {
       a = d.goal_bearing_rad > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal
       note += std::string(note.empty() ? "" : "; ") + "goal " + num6(d.goal_bearing_rad * 180.0 / M_PI) +
               " deg off the heading: turning in place";
+      if (m.stall) m.stall->reset();  // turning in place is no stall: the window starts after it
     } else {
       m.aligning = false;
+      if (m.stall && m.stall->step(obs.state[0])) {
+        a = fallback_action;
+        d.recovering = true;
+        note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
+      }
     }
     const auto& q = m.policy.qPolicy().qValues();
     d.q_values.resize(static_cast<std::size_t>(q.rows()));

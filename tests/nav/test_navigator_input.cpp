@@ -439,10 +439,17 @@ TEST(NavigatorStatus, Names) {
 
 // ---- a goal behind the robot ------------------------------------------------------------------
 
-// The shipped model in an empty arena with the goal 2.5 m straight behind the robot: no
-// command reverses (the action set cannot), the robot first turns on the spot, then drives to
-// the goal, and the Navigator reports it reached.
-TEST(NavigatorBehaviour, GoalBehindTheRobotTurnsInPlaceThenDrives) {
+// The shipped model in an empty arena with the goal 2.5 m straight behind the robot.
+struct BehindRun {
+  std::vector<Command> commands;
+  NavStatus last = NavStatus::Ok;
+  bool facing = false;         // the goal came within turn_in_place_deg (90°) of the heading
+  double turn_radius_m = 0.0;  // farthest from the start before that
+  int recovering_while_turning = 0;
+  std::string trace;
+};
+
+BehindRun goalBehind(const nav::RecoveryConfig& recovery = {}) {
   sim::Scenario s;
   s.name = "empty";
   s.arena.size_x_m = s.arena.size_y_m = 10.0;
@@ -452,35 +459,54 @@ TEST(NavigatorBehaviour, GoalBehindTheRobotTurnsInPlaceThenDrives) {
   cfg.scenario.fixed = s;
   sim::Env env(cfg);
   env.reset(0);
-  Navigator nav(kShippedModel, NavigatorConfig::fromEnv(cfg));
+  NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  nc.recovery = recovery;
+  Navigator nav(kShippedModel, nc);
   const Goal goal{s.goal_x_m, s.goal_y_m};
-  std::vector<Command> commands;
-  NavStatus last = NavStatus::Ok;
-  bool facing = false;          // the goal came within turn_in_place_deg (90°) of the heading
-  double turn_radius_m = 0.0;   // farthest from the start before that
+  BehindRun run;
   for (;;) {
     const sim::Pose2D p = env.pose();
     const double bearing = std::remainder(std::atan2(goal.y - p.y_m, goal.x - p.x_m) - p.yaw_rad, 2 * M_PI);
-    if (std::abs(bearing) <= M_PI / 2) facing = true;
-    if (!facing) turn_radius_m = std::max(turn_radius_m, std::hypot(p.x_m - s.start_x_m, p.y_m - s.start_y_m));
+    if (std::abs(bearing) <= M_PI / 2) run.facing = true;
+    if (!run.facing) run.turn_radius_m = std::max(run.turn_radius_m, std::hypot(p.x_m - s.start_x_m, p.y_m - s.start_y_m));
     const NavResult r = nav.update(env.lastCameraCloud(), Odometry{p.x_m, p.y_m, p.yaw_rad, env.velocity().v_mps,
                                                                  env.velocity().w_radps, env.time()},
                                    goal, env.time());
-    last = r.diag.status;
+    run.last = r.diag.status;
     if (r.diag.status != NavStatus::Ok || env.episodeOver()) break;
-    commands.push_back(r.command);
+    if (!run.facing && r.diag.recovering) ++run.recovering_while_turning;
+    run.commands.push_back(r.command);
     env.step(r.diag.action);
   }
-  ASSERT_FALSE(commands.empty());
-  for (const Command& c : commands) EXPECT_GE(c.v, 0.0);
-  std::string trace;
-  for (const Command& c : commands) trace += "(" + std::to_string(c.v).substr(0, 3) + "," + std::to_string(c.omega).substr(0, 4) + ") ";
+  for (const Command& c : run.commands)
+    run.trace += "(" + std::to_string(c.v).substr(0, 3) + "," + std::to_string(c.omega).substr(0, 4) + ") ";
+  return run;
+}
+
+// No command reverses (the action set cannot): the robot first turns on the spot, then drives
+// to the goal, and the Navigator reports it reached.
+TEST(NavigatorBehaviour, GoalBehindTheRobotTurnsInPlaceThenDrives) {
+  const BehindRun run = goalBehind();
+  ASSERT_FALSE(run.commands.empty());
+  for (const Command& c : run.commands) EXPECT_GE(c.v, 0.0);
   // it turns in place toward the goal first (turn_in_place_deg), then the policy drives there
-  EXPECT_EQ(commands[0].v, 0.0) << trace;
-  EXPECT_NE(commands[0].omega, 0.0) << trace;
-  EXPECT_TRUE(facing) << trace;
-  EXPECT_LT(turn_radius_m, 1e-9) << trace;  // in place
-  EXPECT_EQ(last, NavStatus::GoalReached) << trace;
+  EXPECT_EQ(run.commands[0].v, 0.0) << run.trace;
+  EXPECT_NE(run.commands[0].omega, 0.0) << run.trace;
+  EXPECT_TRUE(run.facing) << run.trace;
+  EXPECT_LT(run.turn_radius_m, 1e-9) << run.trace;  // in place
+  EXPECT_EQ(run.last, NavStatus::GoalReached) << run.trace;
+}
+
+// Turning in place toward the goal (about 17 frames) is no stall, even with a 3-frame window.
+TEST(NavigatorBehaviour, TurningInPlaceTowardTheGoalIsNoStall) {
+  nav::RecoveryConfig rc;
+  rc.enabled = true;
+  rc.window_steps = 3;
+  const BehindRun run = goalBehind(rc);
+  ASSERT_GT(run.commands.size(), 5u);
+  EXPECT_EQ(run.recovering_while_turning, 0) << run.trace;
+  EXPECT_LT(run.turn_radius_m, 1e-9) << run.trace;
+  EXPECT_EQ(run.last, NavStatus::GoalReached) << run.trace;
 }
 
 }  // namespace
