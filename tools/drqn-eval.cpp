@@ -140,12 +140,12 @@ int main(int argc, char** argv) {
     if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
     if (!dwa_config_path.empty() && policy_name != "dwa" && !(recovery_config.enabled && recovery_policy == "dwa"))
       throw nav::Error("--dwa-config needs --policy dwa or --recovery (with its DWA controller)");
+    const nav::DwaConfig dwa = dwa_config_path.empty() ? nav::DwaConfig{} : nav::DwaConfig::load(dwa_config_path);
     if (policy_name == "greedy") {
       if (!model_path.empty()) throw nav::Error("--model and --policy greedy exclude each other");
       policy = std::make_unique<nav::GreedyGoalPolicy>();
     } else if (policy_name == "dwa") {
       if (!model_path.empty()) throw nav::Error("--model and --policy dwa exclude each other");
-      const nav::DwaConfig dwa = dwa_config_path.empty() ? nav::DwaConfig{} : nav::DwaConfig::load(dwa_config_path);
       policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
     } else {
       if (model_path.empty()) throw nav::Error("give --model FILE (or --policy greedy)");
@@ -188,11 +188,8 @@ int main(int argc, char** argv) {
     if (recovery_config.enabled) {
       recovery_config.controller =
           recovery_policy == "dwa" ? nav::RecoveryConfig::Controller::Dwa : nav::RecoveryConfig::Controller::Greedy;
-      std::unique_ptr<nav::Policy> controller =
-          recovery_policy == "dwa" && !dwa_config_path.empty()
-              ? std::make_unique<nav::DwaPolicy>(nav::DwaConfig::load(dwa_config_path), base.costmap)
-              : nav::makeRecoveryController(recovery_config, base.costmap);
-      auto recovery = std::make_unique<nav::RecoveryPolicy>(std::move(policy), std::move(controller), recovery_config);
+      auto recovery = std::make_unique<nav::RecoveryPolicy>(
+          std::move(policy), nav::makeRecoveryController(recovery_config, base.costmap, dwa), recovery_config);
       if (recovery_shield) {
         nav::ShieldConfig sc = shield_config;
         sc.enabled = true;
@@ -295,7 +292,7 @@ int main(int argc, char** argv) {
     char recovery_text[128] = "";
     if (recovery_config.enabled)
       std::snprintf(recovery_text, sizeof recovery_text, " (recovery: %s after %d steps without %g m of progress, %d steps)",
-                    recovery_policy.c_str(), recovery_config.window_steps, recovery_config.progress_m,
+                    nav::toString(recovery_config.controller), recovery_config.window_steps, recovery_config.progress_m,
                     recovery_config.fallback_steps);
     std::cout << "policy: " << policy_text << shield_text << waypoint_text << recovery_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"

@@ -1,6 +1,7 @@
 /// @file navigator.cpp  drqn::Navigator: the deployment API over sim::Perception and nav::ModelPolicy.
 #include "drqn/nav/navigator.hpp"
 
+#include "drqn/nav/dwa.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/env.hpp"
 #include "drqn/sim/robot.hpp"
@@ -454,7 +455,10 @@ struct Navigator::Impl {
     perception.reset();
     policy.reset();
     if (steering) steering->reset();
-    if (stall) stall->reset(), fallback->reset();
+    if (stall) {
+      stall->reset();
+      fallback->reset();
+    }
     has_last = false;
     last_command = {};
     aligning = true;

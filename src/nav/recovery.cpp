@@ -63,8 +63,9 @@ const char* toString(RecoveryConfig::Controller controller) {
   return controller == RecoveryConfig::Controller::Dwa ? "dwa" : "greedy";
 }
 
-std::unique_ptr<Policy> makeRecoveryController(const RecoveryConfig& config, const costmap::CostmapConfig& map) {
-  if (config.controller == RecoveryConfig::Controller::Dwa) return std::make_unique<DwaPolicy>(DwaConfig{}, map);
+std::unique_ptr<Policy> makeRecoveryController(const RecoveryConfig& config, const costmap::CostmapConfig& map,
+                                               const DwaConfig& dwa) {
+  if (config.controller == RecoveryConfig::Controller::Dwa) return std::make_unique<DwaPolicy>(dwa, map);
   return std::make_unique<GreedyGoalPolicy>();
 }
 

@@ -2,6 +2,7 @@
 // same costmaps and the same actions.
 #include "drqn/nav/navigator.hpp"
 
+#include "drqn/nav/dwa.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/env.hpp"

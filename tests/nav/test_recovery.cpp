@@ -1,5 +1,6 @@
 // RecoveryPolicy: the fallback drives exactly when the goal distance stalled over the window,
 // for the configured steps; both policies see every observation.
+#include "drqn/nav/dwa.hpp"
 #include "drqn/nav/policy.hpp"
 
 #include <gtest/gtest.h>

@@ -126,4 +126,9 @@ class DwaPolicy : public Policy {
   std::vector<std::array<double, 2>> obstacles_, unknown_, near_, near_unknown_;
 };
 
+/// The recovery controller `config.controller` names (docs/recovery.md), on costmaps of
+/// geometry `map`: DwaPolicy with `dwa`, or GreedyGoalPolicy.
+std::unique_ptr<Policy> makeRecoveryController(const RecoveryConfig& config, const costmap::CostmapConfig& map,
+                                               const DwaConfig& dwa = {});
+
 }  // namespace drqn::nav

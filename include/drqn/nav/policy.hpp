@@ -189,9 +189,6 @@ class RecoveryPolicy : public Policy {
   int vetoes_ = 0;
 };
 
-/// The fallback controller `config.controller` names, on costmaps of geometry `map`.
-std::unique_ptr<Policy> makeRecoveryController(const RecoveryConfig& config, const costmap::CostmapConfig& map);
-
 /// The rl view of the newest map of an observation (borrowed pointers into it).
 rl::Frame newestFrame(const sim::Observation& observation, int map_rows, int map_cols);
 
