@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
 
     std::vector<nav::Metrics> all;
     std::vector<std::string> collision_lines;
-    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap\n";
+    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
       nav::EvalOptions opt;
@@ -253,10 +253,12 @@ int main(int argc, char** argv) {
         if (r.cause) {
           causes.push_back(*r.cause);
           failures_csv += "," + std::to_string(r.cause->obstacle) + "," + r.cause->type + "," +
-                          (r.cause->elevated ? "1" : "0") + "," + nav::toString(r.cause->map) + "\n";
+                          (r.cause->elevated ? "1" : "0") + "," + nav::toString(r.cause->map);
         } else {
-          failures_csv += ",,,,\n";
+          failures_csv += ",,,,";
         }
+        failures_csv += std::string(",") + (r.fallback_last ? "fallback" : "policy") + "," +
+                        std::to_string(r.fallback_steps) + "\n";
       }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));

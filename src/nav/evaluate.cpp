@@ -51,6 +51,8 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
     const int a = policy.act(obs);
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);
+    r.fallback_last = policy.fallbackActed();
+    r.fallback_steps += r.fallback_last;
     r.trajectory.push_back(s.info.pose);
     r.episode_return += s.reward;
     r.sum_abs_dw += std::fabs(s.info.velocity.w_radps - last_w);

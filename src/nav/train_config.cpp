@@ -265,7 +265,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
                          "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
                          "max_wall_s", "office_share", "coffee_share", "mix_after_curriculum", "eval_families",
-                         "init_model"});
+                         "init_model", "init_model_refilter"});
   read(t, "train", "total_env_steps", c.train.total_env_steps);
   read(t, "train", "num_envs", c.train.num_envs);
   read(t, "train", "threads", c.train.threads);
@@ -282,6 +282,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(t, "train", "coffee_share", c.train.coffee_share);
   read(t, "train", "mix_after_curriculum", c.train.mix_after_curriculum);
   read(t, "train", "init_model", c.train.init_model);
+  read(t, "train", "init_model_refilter", c.train.init_model_refilter);
   if (!c.train.init_model.empty() && c.train.init_model[0] != '/') {  // relative to the file's folder
     c.train.init_model = std::filesystem::absolute(std::filesystem::path(base_dir) / c.train.init_model)
                              .lexically_normal()
@@ -408,6 +409,7 @@ YAML::Node TrainConfig::toYaml() const {
   t["coffee_share"] = train.coffee_share;
   t["mix_after_curriculum"] = train.mix_after_curriculum;
   if (!train.init_model.empty()) t["init_model"] = train.init_model;
+  if (train.init_model_refilter) t["init_model_refilter"] = true;
   if (!train.eval_families.empty()) {
     YAML::Node f(YAML::NodeType::Sequence);
     for (auto family : train.eval_families) f.push_back(sim::toString(family));

@@ -180,10 +180,13 @@ void Trainer::initFromModel(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error(key + ": " + e.what());
   }
-  if (info.sor_k != config_.env.pipeline.sor_k || info.sor_std != config_.env.pipeline.sor_std) {
-    throw Error(key + ": trained with the outlier filter at k = " + std::to_string(info.sor_k) +
-                ", this run's env.pipeline.sor_k is " + std::to_string(config_.env.pipeline.sor_k) +
-                " (or sor_std differs)");
+  if (!config_.train.init_model_refilter &&
+      (info.sor_k != config_.env.pipeline.sor_k || info.sor_std != config_.env.pipeline.sor_std)) {
+    std::ostringstream os;
+    os << key << ": trained with the outlier filter at k = " << info.sor_k << ", sigma " << info.sor_std
+       << "; this run's env.pipeline has k = " << config_.env.pipeline.sor_k << ", sigma "
+       << config_.env.pipeline.sor_std << " (train.init_model_refilter: true fine-tunes onto it)";
+    throw Error(os.str());
   }
   try {
     agent_->initParameters(model.qPolicy().network());

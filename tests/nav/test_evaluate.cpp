@@ -54,6 +54,37 @@ TEST(Evaluate, ScriptedEpisodesGiveHandComputedMetrics) {
   EXPECT_EQ(m.steps, 208);
 }
 
+// The steps a fallback drove, through the waypoint wrapper: turning in place keeps the goal
+// distance, so with a 3-step window and 2 fallback steps the fallback drives steps k with
+// k mod 5 in {3, 4} (k = 0 ... 199): 80 steps, the last one included.
+TEST(Evaluate, StepsOfTheFallbackAreCounted) {
+  EvalOptions opt;
+  opt.episodes = 1;
+  opt.threads = 1;
+  RecoveryConfig rc;
+  rc.enabled = true;
+  rc.window_steps = 3;
+  rc.fallback_steps = 2;
+  const sim::EnvConfig env = emptyArena(2.0);
+  WaypointConfig wc;
+  wc.enabled = true;
+  const WaypointPolicy policy(
+      std::make_unique<RecoveryPolicy>(std::make_unique<ScriptedPolicy>(std::vector<int>{6}),
+                                       std::make_unique<ScriptedPolicy>(std::vector<int>{0}), rc),
+      wc, env.costmap);
+  const auto r = runEpisodes(env, policy, opt);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].steps, 200);
+  EXPECT_EQ(r[0].fallback_steps, 80);
+  EXPECT_TRUE(r[0].fallback_last);
+  int fallback_actions = 0;
+  for (int a : r[0].actions) fallback_actions += a == 0;
+  EXPECT_EQ(fallback_actions, 80);
+  const auto plain = runEpisodes(env, ScriptedPolicy({6}), opt);
+  EXPECT_EQ(plain[0].fallback_steps, 0);
+  EXPECT_FALSE(plain[0].fallback_last);
+}
+
 TEST(Evaluate, CollisionIsCountedAndEndsTheEpisode) {
   sim::EnvConfig env = emptyArena(2.0);
   sim::ObstacleSpec box;

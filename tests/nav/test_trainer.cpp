@@ -89,6 +89,10 @@ TEST(TrainConfig, MixingAfterTheCurriculumWaitsForTheFinalLevel) {
                                                   "eval_families: [random, coffee]}}"))
                      .toYaml())));
   EXPECT_TRUE(r.train.mix_after_curriculum);
+  EXPECT_FALSE(r.train.init_model_refilter);
+  EXPECT_TRUE(TrainConfig::fromYaml(YAML::Load(YAML::Dump(
+                                        TrainConfig::fromYaml(YAML::Load("{train: {init_model_refilter: true}}")).toYaml())))
+                  .train.init_model_refilter);
   ASSERT_EQ(r.train.eval_families.size(), 2u);
   EXPECT_EQ(r.train.eval_families[0], sim::Family::Random);
   EXPECT_EQ(r.train.eval_families[1], sim::Family::Coffee);
@@ -262,7 +266,17 @@ TEST(Trainer, InitModelStartsTheNetworksFromItsWeights) {
   EXPECT_NE(arch.find("architecture"), std::string::npos) << arch;
   TrainConfig filter = c;
   filter.env.pipeline.sor_k = 20;
-  EXPECT_NE(message(filter, "sor").find("k = " + std::to_string(c.env.pipeline.sor_k)), std::string::npos);
+  const std::string sor = message(filter, "sor");
+  EXPECT_NE(sor.find("k = " + std::to_string(c.env.pipeline.sor_k)), std::string::npos) << sor;
+  EXPECT_NE(sor.find("init_model_refilter"), std::string::npos) << sor;
+  TrainConfig refilter = c;
+  refilter.env.pipeline.sor_std = 2.0;
+  EXPECT_NE(message(refilter, "sigma").find("sigma 2"), std::string::npos);
+  refilter.train.init_model_refilter = true;
+  {
+    Trainer t(refilter, (dir / "refilter").string(), false);
+    EXPECT_TRUE(t.agent().online().parameters()[0]->value == start.parameters()[0]->value);
+  }
   TrainConfig missing = c;
   missing.train.init_model = (dir / "none.bin").string();
   EXPECT_NE(message(missing, "missing").find("train.init_model"), std::string::npos);

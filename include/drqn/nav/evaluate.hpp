@@ -28,6 +28,8 @@ struct EpisodeResult {
   sim::Scenario scenario;        ///< the layout the episode ran in
   std::vector<sim::Pose2D> trajectory;  ///< start pose, then the pose after each step
   std::vector<int> actions;
+  int fallback_steps = 0;        ///< steps whose action came from a fallback (Policy::fallbackActed)
+  bool fallback_last = false;    ///< the last step's action came from the fallback
   std::optional<CollisionCause> cause;  ///< set for a collision
 };
 

@@ -32,6 +32,9 @@ class Policy {
   virtual int act(const sim::Observation& observation) = 0;
   virtual std::unique_ptr<Policy> clone() const = 0;
   virtual std::string name() const = 0;
+  /// Whether the last act() returned a fallback controller's action (RecoveryPolicy, also
+  /// through wrappers); false for a plain policy.
+  virtual bool fallbackActed() const { return false; }
 };
 
 /// Turns toward the goal and drives: ω is the goal bearing per second rounded to the nearest
@@ -144,6 +147,7 @@ class WaypointPolicy : public Policy {
   int act(const sim::Observation& observation) override;
   std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+waypoints"; }
+  bool fallbackActed() const override { return inner_->fallbackActed(); }
   const Policy& inner() const { return *inner_; }
   const WaypointSteering& steering() const { return steering_; }
 
@@ -166,6 +170,7 @@ class RecoveryPolicy : public Policy {
   int act(const sim::Observation& observation) override;
   std::unique_ptr<Policy> clone() const override { return std::make_unique<RecoveryPolicy>(*this); }
   std::string name() const override { return primary_->name() + "+recovery"; }
+  bool fallbackActed() const override { return recovering(); }
 
   const RecoveryConfig& config() const { return monitor_.config(); }
   /// With a shield, a primary action the shield vetoes on the newest map (of geometry `map`) is

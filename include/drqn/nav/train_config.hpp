@@ -47,6 +47,9 @@ struct LoopConfig {
   /// like env.scenario.file, and resolved to an absolute one); empty:
   /// the networks start from the seed. A resumed run continues from its checkpoint instead.
   std::string init_model;
+  /// Fine-tuning onto another outlier filter: init_model may have been trained with other
+  /// env.pipeline sor_k / sor_std than this run's (the costmap kind must still match).
+  bool init_model_refilter = false;
 };
 
 /// Curriculum over the random family's levels: level up when the success rate over the last

@@ -1,0 +1,55 @@
+# A fourth fine-tuning stage: the shipped model (drqn.bin, the second stage) continues with
+# an outlier filter that keeps thin table-top edges: sigma 2 instead of 1 (at sigma 1 the
+# filter drops most points of a desk top seen edge-on, so the costmap shows its legs only;
+# docs/training.md, "A fourth stage"). As cpu-finetune2.yaml except: the networks start from
+# drqn.bin (train.init_model_refilter: trained at sigma 1); env.pipeline.sor_std 2; seed 4;
+# a 4 200 s budget.
+seed: 4
+network: drqn
+architecture:
+  convs: [[16, 8, 4], [32, 4, 2], [32, 3, 1]]
+  lstm_hidden: 256
+  fc: [256, 256]
+agent:
+  optimizer: adam
+  learning_rate: 2.0e-4
+  gamma: 0.97
+  batch_size: 64
+  replay_capacity: 200000
+  target_period: 250
+  epsilon_start: 0.05
+  epsilon_end: 0.05
+  epsilon_decay_steps: 60000
+  double_q: true
+  loss: huber
+  huber_delta: 1.0
+  grad_clip: 10
+  n_step: 3
+train:
+  total_env_steps: 800000
+  num_envs: 8
+  threads: 2
+  updates_per_step: 0.1
+  learning_starts: 5000
+  eval_every: 20000
+  eval_episodes: 50
+  eval_seed: 1000000
+  checkpoint_every: 20000
+  reward_scale: 0.01
+  max_wall_s: 4200
+  office_share: 0.45
+  coffee_share: 0.3
+  eval_families: [random, office, coffee]
+  init_model: ../models/drqn.bin
+  init_model_refilter: true
+curriculum:
+  enabled: true
+  start_level: 4
+  window: 100
+  threshold: 0.75
+env:
+  scenario:
+    family: random
+  pipeline:
+    sor_k: 10
+    sor_std: 2.0
