@@ -257,8 +257,8 @@ int main(int argc, char** argv) {
         } else {
           failures_csv += ",,,,";
         }
-        failures_csv += std::string(",") + (r.fallback_last ? "fallback" : "policy") + "," +
-                        std::to_string(r.fallback_steps) + "\n";
+        failures_csv += std::string(",") + (!r.fallback.empty() && r.fallback.back() ? "fallback" : "policy") +
+                        "," + std::to_string(r.fallbackSteps()) + "\n";
       }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
@@ -269,12 +269,14 @@ int main(int argc, char** argv) {
           drawn += r.success;
           sim::TopViewOptions view;
           view.trajectory = r.trajectory;
+          if (r.fallbackSteps() > 0) view.highlight_steps = r.fallback;
           view.camera = t.env.camera;
           for (int k = 0; k < static_cast<int>(r.trajectory.size()); k += 10) view.frustum_steps.push_back(k);
           const char* outcome = r.success ? "success" : r.collision ? "collision" : "timeout";
           view.title = t.label + " seed " + std::to_string(r.seed) + ": " + outcome + ", " +
                        std::to_string(r.steps) + " steps, return " +
-                       std::to_string(static_cast<int>(std::lround(r.episode_return)));
+                       std::to_string(static_cast<int>(std::lround(r.episode_return))) +
+                       (r.fallbackSteps() > 0 ? ", fallback " + std::to_string(r.fallbackSteps()) : "");
           sim::writeImagePng((fs::path(traj_dir) / (t.label + "_seed" + std::to_string(r.seed) + "_" +
                                                     outcome + ".png")).string(),
                              sim::renderTopView(r.scenario, view));

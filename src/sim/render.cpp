@@ -65,6 +65,10 @@ cv::Mat renderTopView(const Scenario& scenario, const TopViewOptions& opt) {
                   std::to_string(opt.trajectory.size()) + " poses)");
     }
   }
+  if (!opt.highlight_steps.empty() && opt.highlight_steps.size() + 1 != opt.trajectory.size()) {
+    throw Error("topview: " + std::to_string(opt.highlight_steps.size()) + " highlight flags for " +
+                std::to_string(opt.trajectory.size()) + " poses (one per step: poses - 1)");
+  }
   World world(scenario);
   world.setTime(opt.time_s);
   const double t = scenario.arena.wall_thickness_m;
@@ -141,10 +145,16 @@ cv::Mat renderTopView(const Scenario& scenario, const TopViewOptions& opt) {
   // Trajectory: purple arrows from pose to pose (every k-th so arrows stay readable).
   const auto& tr = opt.trajectory;
   if (tr.size() >= 2) {
-    const cv::Scalar purple(200, 40, 150);
+    const cv::Scalar purple(200, 40, 150), orange(20, 140, 250);
+    const auto& hl = opt.highlight_steps;
+    // Colour of pose k's arrow and of the segment into it: the step that reached it.
+    auto colour = [&](std::size_t k) { return k >= 1 && !hl.empty() && hl[k - 1] ? orange : purple; };
     std::vector<cv::Point> line;
     for (const Pose2D& p : tr) line.push_back(f.px(p.x_m, p.y_m));
-    cv::polylines(map, std::vector<std::vector<cv::Point>>{line}, false, purple, 1, cv::LINE_AA);
+    for (std::size_t k = 1; k < line.size(); ++k) {
+      const bool h = !hl.empty() && hl[k - 1];
+      cv::line(map, line[k - 1], line[k], colour(k), h ? 3 : 1, cv::LINE_AA);
+    }
     const double arrow_len = 0.22;
     std::size_t every = 1;
     double path = 0.0;
@@ -155,7 +165,7 @@ cv::Mat renderTopView(const Scenario& scenario, const TopViewOptions& opt) {
       const Pose2D& p = tr[k];
       cv::arrowedLine(map, f.px(p.x_m, p.y_m),
                       f.px(p.x_m + arrow_len * std::cos(p.yaw_rad), p.y_m + arrow_len * std::sin(p.yaw_rad)),
-                      purple, 2, cv::LINE_AA, 0, 0.4);
+                      colour(k), 2, cv::LINE_AA, 0, 0.4);
     }
     cv::circle(map, line.back(), rpx, purple, 1, cv::LINE_AA);
   }

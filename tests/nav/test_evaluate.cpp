@@ -75,14 +75,15 @@ TEST(Evaluate, StepsOfTheFallbackAreCounted) {
   const auto r = runEpisodes(env, policy, opt);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].steps, 200);
-  EXPECT_EQ(r[0].fallback_steps, 80);
-  EXPECT_TRUE(r[0].fallback_last);
-  int fallback_actions = 0;
-  for (int a : r[0].actions) fallback_actions += a == 0;
-  EXPECT_EQ(fallback_actions, 80);
+  ASSERT_EQ(r[0].fallback.size(), 200u);
+  EXPECT_EQ(r[0].fallbackSteps(), 80);
+  for (std::size_t k = 0; k < 200; ++k) {
+    EXPECT_EQ(r[0].fallback[k], k % 5 >= 3 ? 1 : 0) << "step " << k;
+    EXPECT_EQ(r[0].actions[k], k % 5 >= 3 ? 0 : 6) << "step " << k;
+  }
   const auto plain = runEpisodes(env, ScriptedPolicy({6}), opt);
-  EXPECT_EQ(plain[0].fallback_steps, 0);
-  EXPECT_FALSE(plain[0].fallback_last);
+  EXPECT_EQ(plain[0].fallbackSteps(), 0);
+  EXPECT_EQ(plain[0].fallback.size(), 200u);
 }
 
 TEST(Evaluate, CollisionIsCountedAndEndsTheEpisode) {

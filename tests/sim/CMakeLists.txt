@@ -1,4 +1,4 @@
-set(DRQN_SIM_TEST_SOURCES test_world.cpp test_camera.cpp test_scenario.cpp)
+set(DRQN_SIM_TEST_SOURCES test_world.cpp test_camera.cpp test_scenario.cpp test_render.cpp)
 if(TARGET drqn_costmap)
   list(APPEND DRQN_SIM_TEST_SOURCES test_env.cpp)
 endif()

@@ -28,8 +28,9 @@ struct EpisodeResult {
   sim::Scenario scenario;        ///< the layout the episode ran in
   std::vector<sim::Pose2D> trajectory;  ///< start pose, then the pose after each step
   std::vector<int> actions;
-  int fallback_steps = 0;        ///< steps whose action came from a fallback (Policy::fallbackActed)
-  bool fallback_last = false;    ///< the last step's action came from the fallback
+  /// One flag per step: 1 where the action came from a fallback (Policy::fallbackActed).
+  std::vector<std::uint8_t> fallback;
+  int fallbackSteps() const;  ///< steps the fallback drove
   std::optional<CollisionCause> cause;  ///< set for a collision
 };
 
