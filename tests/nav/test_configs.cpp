@@ -143,6 +143,20 @@ TEST(Configs, FourthFineTuningChangesTheOutlierFilterOfTheSecond) {
   EXPECT_EQ(fs::path(ft4.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
 }
 
+// The scenario files under data/scenarios/ (examples and the held-out layouts) load and validate.
+TEST(Configs, EveryShippedScenarioLoads) {
+  const fs::path dir = fs::path(DRQN_SOURCE_DIR) / "data" / "scenarios";
+  int n = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const sim::Scenario s = sim::loadScenario(entry.path().string());
+    EXPECT_FALSE(s.obstacles.empty());
+    ++n;
+  }
+  EXPECT_GE(n, 8);
+}
+
 TEST(Configs, ComparisonNetworksAreTheMethods) {
   const auto dqn3 = load("dqn3.yaml").networkConfig();
   EXPECT_EQ(dqn3.frames_per_step, 3);
