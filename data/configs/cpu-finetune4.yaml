@@ -1,9 +1,9 @@
 # A fourth fine-tuning stage: the shipped model (drqn.bin, the second stage) continues with
 # an outlier filter that keeps thin table-top edges: sigma 2 instead of 1 (at sigma 1 the
 # filter drops most points of a desk top seen edge-on, so the costmap shows its legs only;
-# docs/training.md, "A fourth stage"). As cpu-finetune2.yaml except: the networks start from
-# drqn.bin (train.init_model_refilter: trained at sigma 1); env.pipeline.sor_std 2; seed 4;
-# a 4 200 s budget.
+# docs/training.md, "A fourth stage with a looser outlier filter"). As cpu-finetune2.yaml
+# except: the networks start from drqn.bin (train.init_model_refilter: trained at sigma 1);
+# env.pipeline.sor_std 2; seed 4; a 4 200 s budget.
 seed: 4
 network: drqn
 architecture:
