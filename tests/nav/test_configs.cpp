@@ -143,6 +143,15 @@ TEST(Configs, FourthFineTuningChangesTheOutlierFilterOfTheSecond) {
   EXPECT_EQ(fs::path(ft4.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
 }
 
+TEST(Configs, FifthFineTuningRaisesTheReplayRatioOfTheSecond) {
+  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft5 = load("cpu-finetune5.yaml");
+  EXPECT_EQ(differences(ft2, ft5),
+            (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model", "train.updates_per_step"}));
+  EXPECT_DOUBLE_EQ(ft5.train.updates_per_step, 4 * ft2.train.updates_per_step);
+  EXPECT_EQ(ft5.seed, 5u);
+  EXPECT_EQ(fs::path(ft5.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
+}
+
 // The scenario files under data/scenarios/ (examples and the held-out layouts) load and validate.
 TEST(Configs, EveryShippedScenarioLoads) {
   const fs::path dir = fs::path(DRQN_SOURCE_DIR) / "data" / "scenarios";
