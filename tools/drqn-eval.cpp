@@ -104,6 +104,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
                "waypoints: plan on the newest costmap alone instead of the episode's map");
+  nav::TrackerConfig tracker_config;
+  app.add_flag("--tracker", tracker_config.enabled,
+               "waypoints: a path tracker drives through narrow passages of the planner's path (docs/waypoints.md)");
+  app.add_option("--tracker-clearance", tracker_config.clearance_m,
+                 "tracker: a path point this near an obstacle is narrow, m")
+      ->capture_default_str();
+  app.add_option("--tracker-horizon", tracker_config.horizon_m, "tracker: path length checked ahead, m")
+      ->capture_default_str();
+  app.add_option("--tracker-lookahead", tracker_config.lookahead_m, "tracker: path length to the tracked point, m")
+      ->capture_default_str();
+  app.add_option("--tracker-turn", tracker_config.turn_deg, "tracker: heading error above which it turns in place, degrees")
+      ->capture_default_str();
+  app.add_option("--tracker-speed", tracker_config.speed_mps, "tracker: forward speed, m/s (0.2, 0.4 or 0.6)")
+      ->capture_default_str();
   app.add_flag("--recovery", recovery_config.enabled,
                "hand the wheel to a fallback controller while the goal distance stalls (docs/recovery.md)");
   app.add_option("--recovery-controller", recovery_policy, "recovery: the fallback controller (DWA with its defaults, or straight to the goal)")
@@ -199,7 +213,19 @@ int main(int argc, char** argv) {
     }
     waypoint_config.enabled = waypoints;
     waypoint_config.period_s = base.robot.period_s;
-    if (waypoints) policy = std::make_unique<nav::WaypointPolicy>(std::move(policy), waypoint_config, base.costmap);
+    if (!waypoints && (tracker_config.enabled || app.count("--tracker-clearance") + app.count("--tracker-horizon") +
+                                                      app.count("--tracker-lookahead") + app.count("--tracker-turn") +
+                                                      app.count("--tracker-speed") > 0))
+      throw nav::Error("--tracker and the --tracker-* options need --waypoints");
+    if (!tracker_config.enabled && (app.count("--tracker-clearance") + app.count("--tracker-horizon") +
+                                    app.count("--tracker-lookahead") + app.count("--tracker-turn") +
+                                    app.count("--tracker-speed")) > 0)
+      throw nav::Error("the --tracker-* options need --tracker");
+    if (waypoints) {
+      auto steered = std::make_unique<nav::WaypointPolicy>(std::move(policy), waypoint_config, base.costmap);
+      steered->setTracker(tracker_config);
+      policy = std::move(steered);
+    }
 
     std::vector<Target> targets;
     for (const auto& s : scenarios) {
@@ -225,7 +251,7 @@ int main(int argc, char** argv) {
     if (!traj_dir.empty()) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
-    std::vector<std::string> collision_lines;
+    std::vector<std::string> collision_lines, fallback_lines;
     std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
@@ -259,6 +285,15 @@ int main(int argc, char** argv) {
         }
         failures_csv += std::string(",") + (!r.fallback.empty() && r.fallback.back() ? "fallback" : "policy") +
                         "," + std::to_string(r.fallbackSteps()) + "\n";
+      }
+      if (recovery_config.enabled || tracker_config.enabled) {
+        long steps = 0, fallback_steps = 0;
+        for (const auto& r : results) steps += r.steps, fallback_steps += r.fallbackSteps();
+        char line[160];
+        std::snprintf(line, sizeof line, "%s %.1f %% (%ld of %ld)", t.label.c_str(),
+                      steps > 0 ? 100.0 * static_cast<double>(fallback_steps) / static_cast<double>(steps) : 0.0,
+                      fallback_steps, steps);
+        fallback_lines.push_back(line);
       }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
@@ -298,10 +333,21 @@ int main(int argc, char** argv) {
       std::snprintf(recovery_text, sizeof recovery_text, " (recovery: %s after %d steps without %g m of progress, %d steps)",
                     nav::toString(recovery_config.controller), recovery_config.window_steps, recovery_config.progress_m,
                     recovery_config.fallback_steps);
-    std::cout << "policy: " << policy_text << shield_text << waypoint_text << recovery_text
+    char tracker_text[160] = "";
+    if (tracker_config.enabled)
+      std::snprintf(tracker_text, sizeof tracker_text,
+                    " (passage tracker: path within %g m of an obstacle in the next %g m, lookahead %g m, %g m/s)",
+                    tracker_config.clearance_m, tracker_config.horizon_m, tracker_config.lookahead_m,
+                    tracker_config.speed_mps);
+    std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);
+    if (!fallback_lines.empty()) {
+      std::cout << "steps driven by " << (tracker_config.enabled ? "the passage tracker or " : "") << "the recovery fallback:";
+      for (std::size_t i = 0; i < fallback_lines.size(); ++i) std::cout << (i ? ", " : " ") << fallback_lines[i];
+      std::cout << "\n";
+    }
     if (!collision_lines.empty()) {
       std::cout << "where the robot hit (the costmap it acted on):\n";
       for (const auto& l : collision_lines) std::cout << "  " << l << "\n";

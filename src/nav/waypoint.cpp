@@ -1,6 +1,7 @@
 #include "drqn/nav/waypoint.hpp"
 
 #include "drqn/nav/policy.hpp"
+#include "drqn/sim/robot.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -62,6 +63,54 @@ WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
     c.validate();
   } catch (const Error& e) {
     throw Error(std::string(e.what()) + " (waypoints map, line " + std::to_string(node.Mark().line + 1) + ")");
+  }
+  return c;
+}
+
+void TrackerConfig::validate() const {
+  auto check = [](const char* field, double v, double lo, double hi) {
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream os;
+      os << "tracker config: " << field << " = " << v << " must be in [" << lo << ", " << hi << "]";
+      throw Error(os.str());
+    }
+  };
+  check("clearance", clearance_m, 0.0, 5.0);
+  check("horizon", horizon_m, 0.0, 10.0);
+  check("lookahead", lookahead_m, 0.05, 5.0);
+  check("turn", turn_deg, 0.0, 180.0);
+  bool in_table = false;
+  for (std::size_t i = 1; i < sim::kLinearVelocities.size(); ++i) in_table |= speed_mps == sim::kLinearVelocities[i];
+  if (!in_table) {
+    std::ostringstream os;
+    os << "tracker config: speed = " << speed_mps << " must be one of 0.2, 0.4, 0.6";
+    throw Error(os.str());
+  }
+}
+
+TrackerConfig TrackerConfig::fromYaml(const YAML::Node& node) {
+  TrackerConfig c;
+  if (!node || node.IsNull()) return c;
+  if (!node.IsMap()) throw Error("tracker: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    const std::string where = " (line " + std::to_string(kv.second.Mark().line + 1) + ")";
+    try {
+      if (key == "enabled") c.enabled = kv.second.as<bool>();
+      else if (key == "clearance") c.clearance_m = kv.second.as<double>();
+      else if (key == "horizon") c.horizon_m = kv.second.as<double>();
+      else if (key == "lookahead") c.lookahead_m = kv.second.as<double>();
+      else if (key == "turn") c.turn_deg = kv.second.as<double>();
+      else if (key == "speed") c.speed_mps = kv.second.as<double>();
+      else throw Error("tracker: unknown key '" + key + "'" + where);
+    } catch (const YAML::Exception&) {
+      throw Error("tracker." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
+    }
+  }
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (line " + std::to_string(node.Mark().line + 1) + ")");
   }
   return c;
 }
@@ -266,7 +315,13 @@ WaypointSteering::WaypointSteering(const WaypointConfig& config, const costmap::
       resolution_m_(map.resolution_m),
       planner_(config, worldCells(config, map), map.resolution_m) {}
 
+void WaypointSteering::setTracker(const TrackerConfig& tracker) {
+  tracker.validate();
+  tracker_ = tracker;
+}
+
 void WaypointSteering::reset() {
+  tracker_action_ = -1;
   started_ = false;
   heading_ = 0.0;
   world_.clear();
@@ -324,7 +379,9 @@ void WaypointSteering::steer(sim::Observation& observation, double heading_rad) 
 void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t* newest) {
   const double d = observation.state[0], b = observation.state[1];
   if (!config_.memory) {
-    last_ = planner_.plan(newest, 0.0, 0.0, d * std::cos(b), d * std::sin(b));
+    const double gx = d * std::cos(b), gy = d * std::sin(b);
+    last_ = planner_.plan(newest, 0.0, 0.0, gx, gy);
+    track(newest, 0.0, 0.0, 0.0, gx, gy);
     if (!last_.goal_reached) observation.state[1] = static_cast<float>(std::atan2(last_.y_m, last_.x_m));
     return;
   }
@@ -336,9 +393,74 @@ void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t
   const double px = -(ch * gx_r - sh * gy_r), py = -(sh * gx_r + ch * gy_r);
   remember(newest, px, py);
   last_ = planner_.plan(world_.data(), px, py, 0.0, 0.0);
+  track(world_.data(), px, py, heading_, 0.0, 0.0);
   if (last_.goal_reached) return;
   const double dx = last_.x_m - px, dy = last_.y_m - py;
   observation.state[1] = static_cast<float>(std::atan2(-sh * dx + ch * dy, ch * dx + sh * dy));
+}
+
+void WaypointSteering::track(const std::uint8_t* map, double px, double py, double heading, double gx,
+                             double gy) {
+  tracker_action_ = -1;
+  if (!tracker_.enabled) return;
+  const int n = planner_.cells();
+  const double res = resolution_m_, half = 0.5 * n * res;
+  // The polyline robot -> path cell centres -> goal.
+  std::vector<std::array<double, 2>> line;
+  line.push_back({px, py});
+  line.insert(line.end(), last_.path.begin(), last_.path.end());
+  line.push_back({gx, gy});
+  // Nearest OBSTACLE cell centre within clearance_m of a point (brute force over a window).
+  const int reach = static_cast<int>(std::ceil(tracker_.clearance_m / res));
+  auto clearance = [&](double x, double y) {
+    const int r0 = static_cast<int>(std::floor((half - x) / res)), c0 = static_cast<int>(std::floor((half - y) / res));
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = std::max(0, r0 - reach); r <= std::min(n - 1, r0 + reach); ++r) {
+      for (int c = std::max(0, c0 - reach); c <= std::min(n - 1, c0 + reach); ++c) {
+        if (map[r * n + c] != kObstacle) continue;
+        best = std::min(best, std::hypot(half - res * (r + 0.5) - x, half - res * (c + 0.5) - y));
+      }
+    }
+    return best;
+  };
+  // Walk the polyline: the narrowest point within the horizon, and the tracked point.
+  double narrowest = std::numeric_limits<double>::infinity(), walked = 0.0;
+  double tx = gx, ty = gy;
+  bool placed = false;
+  const double step = 0.5 * res;
+  for (std::size_t k = 1; k < line.size() && (walked <= tracker_.horizon_m || !placed); ++k) {
+    const double ax = line[k - 1][0], ay = line[k - 1][1];
+    const double seg = std::hypot(line[k][0] - ax, line[k][1] - ay);
+    if (seg <= 0) continue;
+    const int samples = std::max(1, static_cast<int>(std::ceil(seg / step)));
+    for (int s = 1; s <= samples; ++s) {
+      const double t = static_cast<double>(s) / samples, at = walked + t * seg;
+      const double x = ax + t * (line[k][0] - ax), y = ay + t * (line[k][1] - ay);
+      if (at <= tracker_.horizon_m) narrowest = std::min(narrowest, clearance(x, y));
+      if (!placed && at >= tracker_.lookahead_m) tx = x, ty = y, placed = true;
+    }
+    walked += seg;
+  }
+  if (!(narrowest < tracker_.clearance_m) || narrowest < config_.inflation_m) return;
+  // The tracked point in the robot frame (x ahead, y left).
+  const double ch = std::cos(heading), sh = std::sin(heading), dx = tx - px, dy = ty - py;
+  const double fx = ch * dx + sh * dy, fy = -sh * dx + ch * dy;
+  const double bearing = std::atan2(fy, fx), dist = std::hypot(fx, fy);
+  constexpr double kPi = 3.14159265358979323846;
+  double v = 0.0, w = std::clamp(bearing, -0.9, 0.9);
+  if (std::fabs(bearing) <= tracker_.turn_deg * kPi / 180.0) {
+    v = tracker_.speed_mps;
+    w = dist > 1e-9 ? 2.0 * v * std::sin(bearing) / dist : 0.0;
+  }
+  int iv = 0, iw = 0;
+  for (std::size_t i = 0; i < sim::kLinearVelocities.size(); ++i)
+    if (sim::kLinearVelocities[i] == v) iv = static_cast<int>(i);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < sim::kAngularVelocities.size(); ++i) {
+    const double err = std::fabs(sim::kAngularVelocities[i] - w);
+    if (err < best - 1e-12) best = err, iw = static_cast<int>(i);
+  }
+  tracker_action_ = 7 * iv + iw;
 }
 
 WaypointPolicy::WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConfig& config,
@@ -348,9 +470,10 @@ WaypointPolicy::WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConf
 }
 
 WaypointPolicy::WaypointPolicy(const WaypointPolicy& other)
-    : inner_(other.inner_->clone()), steering_(other.steering_) {}
+    : inner_(other.inner_->clone()), steering_(other.steering_), tracked_(other.tracked_) {}
 
 void WaypointPolicy::reset() {
+  tracked_ = false;
   inner_->reset();
   steering_.reset();
 }
@@ -358,7 +481,10 @@ void WaypointPolicy::reset() {
 int WaypointPolicy::act(const sim::Observation& observation) {
   sim::Observation steered = observation;
   steering_.steer(steered);
-  return inner_->act(steered);
+  const int action = inner_->act(steered);
+  // A stalled tracker is a stall like any other: the inner policy's recovery fallback comes first.
+  tracked_ = steering_.trackerAction() >= 0 && !inner_->fallbackActed();
+  return tracked_ ? steering_.trackerAction() : action;
 }
 
 }  // namespace drqn::nav

@@ -265,5 +265,132 @@ TEST(WaypointPolicy, EpisodeMapPlacesCellsByTheIntegratedHeadingAndTheGoal) {
   EXPECT_TRUE(p.steering().episodeMap().empty());
 }
 
+// A policy with a fixed action that may claim its fallback drove (a RecoveryPolicy's stall).
+class Fixed : public Policy {
+ public:
+  Fixed(int action, bool fallback) : action_(action), fallback_(fallback) {}
+  void reset() override {}
+  int act(const sim::Observation&) override { return action_; }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<Fixed>(*this); }
+  std::string name() const override { return "fixed"; }
+  bool fallbackActed() const override { return fallback_; }
+
+ private:
+  int action_;
+  bool fallback_;
+};
+
+// A wall of OBSTACLE cells across the robot-frame line x = 1.05 m, open for |y - gap_y| < half_gap.
+std::vector<std::uint8_t> wallWithGap(double gap_y, double half_gap) {
+  auto m = grid();
+  for (int q = 0; q < kN; ++q) {
+    const double y = 0.5 * kN * kRes - kRes * (q + 0.5);
+    if (std::fabs(y - gap_y) >= half_gap) m[static_cast<std::size_t>(cell(1.05, y))] = costmap::OBSTACLE;
+  }
+  return m;
+}
+
+WaypointPolicy trackedPolicy(std::unique_ptr<Policy> inner, const TrackerConfig& t = [] {
+  TrackerConfig c;
+  c.enabled = true;
+  return c;
+}()) {
+  WaypointConfig c;
+  c.memory = false;
+  WaypointPolicy p(std::move(inner), c, costmap::CostmapConfig{});
+  p.setTracker(t);
+  return p;
+}
+
+TEST(PassageTracker, DrivesThroughAGapStraightAhead) {
+  // Seven free cells (0.7 m) centred 0.05 m right of the robot (on its cell's centre), goal 2.5 m
+  // ahead: the path runs through the gap, 0.40 m from the nearest obstacle centres (< 0.5 m).
+  auto p = trackedPolicy(std::make_unique<Fixed>(3, false));
+  const int a = p.act(observation(wallWithGap(-0.05, 0.39), 2.5f, 0.0f, 0.0f, 0.0f));
+  EXPECT_TRUE(p.tracked());
+  EXPECT_TRUE(p.fallbackActed());
+  EXPECT_EQ(a / 7, 3) << "forward at 0.6 m/s, action " << a;
+  EXPECT_EQ(a, p.steering().trackerAction());
+}
+
+TEST(PassageTracker, TurnsInPlaceTowardAGapToTheSide) {
+  // The gap 1.35 m to the left of the robot, the goal straight ahead behind the wall: the path
+  // leads left, its point 0.3 m along lies more than 20 degrees off the heading.
+  auto p = trackedPolicy(std::make_unique<Fixed>(24, false));
+  EXPECT_EQ(p.act(observation(wallWithGap(1.35, 0.39), 2.5f, 0.0f, 0.0f, 0.0f)), 6);  // (0, +0.9)
+  EXPECT_TRUE(p.tracked());
+  // Mirrored: to the right.
+  EXPECT_EQ(p.act(observation(wallWithGap(-1.45, 0.39), 2.5f, 0.0f, 0.0f, 0.0f)), 0);  // (0, -0.9)
+}
+
+TEST(PassageTracker, LeavesOpenSpaceAndStallsToTheInnerPolicy) {
+  // Nothing within 0.5 m of the path: the inner policy drives.
+  auto open = trackedPolicy(std::make_unique<Fixed>(17, false));
+  EXPECT_EQ(open.act(observation(grid(), 2.5f, 0.3f, 0.0f, 0.0f)), 17);
+  EXPECT_FALSE(open.tracked());
+  EXPECT_FALSE(open.fallbackActed());
+  EXPECT_EQ(open.steering().trackerAction(), -1);
+  // A gap, but the inner policy's recovery fallback is driving: the fallback comes first.
+  auto stalled = trackedPolicy(std::make_unique<Fixed>(17, true));
+  EXPECT_EQ(stalled.act(observation(wallWithGap(-0.05, 0.39), 2.5f, 0.0f, 0.0f, 0.0f)), 17);
+  EXPECT_FALSE(stalled.tracked());
+  EXPECT_TRUE(stalled.fallbackActed());
+  // A one-cell gap (obstacle centres 0.1 m from its middle, within the 0.2 m inflation): the map
+  // shows no room for the tracker; the inner policy drives.
+  auto tight = trackedPolicy(std::make_unique<Fixed>(17, false));
+  EXPECT_EQ(tight.act(observation(wallWithGap(-0.05, 0.06), 2.5f, 0.0f, 0.0f, 0.0f)), 17);
+  EXPECT_FALSE(tight.tracked());
+  // The tracker off (the default): the inner policy drives through the same gap.
+  WaypointConfig c;
+  c.memory = false;
+  WaypointPolicy off(std::make_unique<Fixed>(17, false), c, costmap::CostmapConfig{});
+  EXPECT_EQ(off.act(observation(wallWithGap(-0.05, 0.39), 2.5f, 0.0f, 0.0f, 0.0f)), 17);
+  EXPECT_FALSE(off.tracked());
+  // A clone keeps the tracker.
+  auto clone = trackedPolicy(std::make_unique<Fixed>(3, false)).clone();
+  EXPECT_EQ(clone->act(observation(wallWithGap(1.35, 0.39), 2.5f, 0.0f, 0.0f, 0.0f)), 6);
+}
+
+TEST(TrackerConfig, BadValuesAndKeysNameTheField) {
+  auto message = [](const TrackerConfig& c) {
+    try {
+      c.validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  TrackerConfig c;
+  c.speed_mps = 0.3;
+  EXPECT_NE(message(c).find("speed = 0.3"), std::string::npos) << message(c);
+  c = {};
+  c.lookahead_m = 0.0;
+  EXPECT_NE(message(c).find("lookahead"), std::string::npos) << message(c);
+  c = {};
+  c.clearance_m = -1.0;
+  EXPECT_NE(message(c).find("clearance"), std::string::npos) << message(c);
+  EXPECT_THROW(TrackerConfig::fromYaml(YAML::Load("{enabled: true, width: 2}")), Error);
+  try {
+    TrackerConfig::fromYaml(YAML::Load("{horizon: far}"));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tracker.horizon"), std::string::npos) << e.what();
+  }
+  const TrackerConfig y =
+      TrackerConfig::fromYaml(YAML::Load("{enabled: true, clearance: 0.4, horizon: 1.5, lookahead: 0.25, turn: 30, speed: 0.4}"));
+  EXPECT_TRUE(y.enabled);
+  EXPECT_DOUBLE_EQ(y.clearance_m, 0.4);
+  EXPECT_DOUBLE_EQ(y.horizon_m, 1.5);
+  EXPECT_DOUBLE_EQ(y.lookahead_m, 0.25);
+  EXPECT_DOUBLE_EQ(y.turn_deg, 30.0);
+  EXPECT_DOUBLE_EQ(y.speed_mps, 0.4);
+  EXPECT_FALSE(TrackerConfig::fromYaml(YAML::Node()).enabled);
+  WaypointConfig w;
+  WaypointSteering steering(w, costmap::CostmapConfig{});
+  TrackerConfig bad;
+  bad.turn_deg = 200.0;
+  EXPECT_THROW(steering.setTracker(bad), Error);
+}
+
 }  // namespace
 }  // namespace drqn::nav

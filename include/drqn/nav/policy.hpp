@@ -144,16 +144,23 @@ class WaypointPolicy : public Policy {
   WaypointPolicy(const WaypointPolicy& other);
 
   void reset() override;
+  /// Lets a TrackerConfig's path tracker drive through narrow passages (the inner policy
+  /// still sees every observation). Throws Error for a bad config.
+  void setTracker(const TrackerConfig& tracker) { steering_.setTracker(tracker); }
   int act(const sim::Observation& observation) override;
   std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+waypoints"; }
-  bool fallbackActed() const override { return inner_->fallbackActed(); }
+  /// The tracker's or the inner policy's fallback drove the last step.
+  bool fallbackActed() const override { return tracked_ || inner_->fallbackActed(); }
+  /// Whether the last act() returned the passage tracker's action.
+  bool tracked() const { return tracked_; }
   const Policy& inner() const { return *inner_; }
   const WaypointSteering& steering() const { return steering_; }
 
  private:
   std::unique_ptr<Policy> inner_;
   WaypointSteering steering_;
+  bool tracked_ = false;
 };
 
 /// Acts with `primary` until the goal distance (observation.state[0]) has fallen by less than

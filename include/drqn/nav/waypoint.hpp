@@ -95,6 +95,26 @@ class WaypointPlanner {
   std::vector<float> inflation_cost_;
 };
 
+/// A path tracker for narrow passages (docs/waypoints.md, "Narrow passages"): while the
+/// planner's path within horizon_m of the robot runs nearer than clearance_m to an OBSTACLE
+/// cell (but not within the planner's inflation, where the map shows no room), the tracker
+/// drives instead of the steered policy: it turns in place toward the path point lookahead_m
+/// ahead when that point lies more than turn_deg off the heading, else drives at speed_mps on
+/// the pure-pursuit arc through it. Off by default. YAML keys in brackets.
+struct TrackerConfig {
+  bool enabled = false;      ///< [enabled]
+  double clearance_m = 0.5;  ///< [clearance] a path point this near an obstacle cell's centre is narrow, m
+  double horizon_m = 2.0;    ///< [horizon] arc length of the path checked ahead, m
+  double lookahead_m = 0.3;  ///< [lookahead] arc length to the tracked point, m
+  double turn_deg = 20.0;    ///< [turn] heading error above which the tracker turns in place, degrees
+  double speed_mps = 0.6;    ///< [speed] forward speed, one of the action table's (0.2, 0.4, 0.6), m/s
+  /// Throws Error naming the field out of its domain.
+  void validate() const;
+  /// Reads the keys above (absent keys keep their defaults); unknown keys and bad values throw
+  /// Error naming the key. Validates.
+  static TrackerConfig fromYaml(const YAML::Node& node);
+};
+
 /// Rewrites observations so that their goal bearing is the waypoint's (the distance stays the
 /// goal's; maps and velocities are unchanged). With config.memory it keeps the episode map
 /// (reset() clears it at an episode's start): the robot's heading θ is the sum of ω·period
@@ -113,6 +133,12 @@ class WaypointSteering {
   /// then those of the heading's frame and nothing is integrated.
   void steer(sim::Observation& observation, double heading_rad);
   const WaypointConfig& config() const { return config_; }
+  /// Tracks narrow passages from the next steer() on (TrackerConfig). Throws Error for a bad config.
+  void setTracker(const TrackerConfig& tracker);
+  const TrackerConfig& tracker() const { return tracker_; }
+  /// The tracker's action for the last steered observation, or -1 when the tracker is off or
+  /// the path ahead is not narrow.
+  int trackerAction() const { return tracker_action_; }
   /// The last plan; with memory its waypoint and path are in the episode map's frame (goal at
   /// the origin, x along the first heading).
   const WaypointPlan& lastPlan() const { return last_; }
@@ -122,8 +148,11 @@ class WaypointSteering {
  private:
   void remember(const std::uint8_t* local, double px, double py);
   void steerAt(sim::Observation& observation, const std::uint8_t* newest);
+  void track(const std::uint8_t* map, double px, double py, double heading, double gx, double gy);
 
   WaypointConfig config_;
+  TrackerConfig tracker_;
+  int tracker_action_ = -1;
   int local_cells_ = 60;
   double resolution_m_ = 0.1;
   WaypointPlanner planner_;
