@@ -57,12 +57,13 @@ cmake --build "$build_dir" -j "$(nproc)" >"$log" 2>&1 || fail "build"
 
 if ((run_main)); then
   # The main job: the shipped DRQN model, steered by the waypoint planner on its own map
-  # (docs/waypoints.md), with DWA as the recovery controller while it stalls (docs/recovery.md),
+  # (docs/waypoints.md), a path tracker through the narrow passages of the planner's path
+  # (docs/waypoints.md, "Narrow passages"), DWA as the recovery controller while it stalls (docs/recovery.md),
   # on the three scenario families, 200 episodes each (seeds 0-199, the same episodes for every
   # method), with the paper's metrics.
   model=$root/data/models/drqn.bin
-  echo "drqn: evaluating $(basename "$model") with waypoints and recovery on random (final curriculum level), office-like and coffee-like scenarios"
-  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --recovery --scenario all --episodes "${DRQN_EPISODES:-200}" \
+  echo "drqn: evaluating $(basename "$model") with waypoints, the passage tracker and recovery on random (final curriculum level), office-like and coffee-like scenarios"
+  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --tracker --recovery --scenario all --episodes "${DRQN_EPISODES:-200}" \
     --json "$build_dir/eval-main.json" --quiet
   echo "metrics as JSON: $build_dir/eval-main.json (pictures: add --trajectories DIR to drqn-eval)"
 fi

@@ -184,9 +184,12 @@ void NavigatorConfig::validate() const {
   }
   try {
     recovery.validate();
+    tracker.validate();
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
+  if (tracker.enabled && waypoints == Waypoints::Off)
+    throw NavigatorError("navigator config: tracker.enabled needs the waypoint steering (waypoints: on or model)");
   for (double v : {mount.x_m, mount.y_m, mount.z_m, mount.roll_rad, mount.pitch_rad, mount.yaw_rad}) {
     if (!std::isfinite(v)) throw NavigatorError("navigator config: camera.mount: a value is not finite");
   }
@@ -216,7 +219,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "recovery"});
+                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "recovery", "tracker"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -317,6 +320,13 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
       throw NavigatorError(std::string("navigator config: ") + e.what());
     }
   }
+  if (const YAML::Node t = n["tracker"]) {
+    try {
+      c.tracker = nav::TrackerConfig::fromYaml(t);
+    } catch (const nav::Error& e) {
+      throw NavigatorError(std::string("navigator config: ") + e.what());
+    }
+  }
   if (const YAML::Node l = n["limits"]) {
     checkKeys(l, "limits", {"stale_odometry", "stale_cloud", "max_frame_gap", "max_pose_jump", "max_yaw_jump_deg"});
     if (l["stale_odometry"]) c.stale_odometry_s = readFinite(l["stale_odometry"], "limits.stale_odometry");
@@ -397,6 +407,10 @@ std::string NavigatorConfig::toYaml() const {
     << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
     << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
     << "\n  controller: " << nav::toString(recovery.controller) << "\n"
+    << "tracker:\n"
+    << "  enabled: " << (tracker.enabled ? "true" : "false") << "\n  clearance: " << num(tracker.clearance_m)
+    << "\n  horizon: " << num(tracker.horizon_m) << "\n  lookahead: " << num(tracker.lookahead_m)
+    << "\n  turn: " << num(tracker.turn_deg) << "\n  speed: " << num(tracker.speed_mps) << "\n"
     << "limits:\n"
     << "  stale_odometry: " << num(stale_odometry_s) << "\n  stale_cloud: " << num(stale_cloud_s)
     << "\n  max_frame_gap: " << num(max_frame_gap_s) << "\n  max_pose_jump: " << num(max_pose_jump_m)
@@ -444,6 +458,10 @@ struct Navigator::Impl {
       w.enabled = true;
       w.period_s = c.period_s;
       steering.emplace(w, c.costmap);
+      steering->setTracker(c.tracker);
+    } else if (c.tracker.enabled) {
+      throw NavigatorError("navigator: tracker.enabled needs the waypoint steering, and the model was not trained "
+                           "with it (waypoints: model); set waypoints: on");
     }
     if (c.recovery.enabled) {
       stall.emplace(c.recovery);
@@ -613,6 +631,10 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
         a = fallback_action;
         d.recovering = true;
         note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
+      } else if (m.steering && m.steering->trackerAction() >= 0) {
+        a = m.steering->trackerAction();
+        d.tracking = true;
+        note += std::string(note.empty() ? "" : "; ") + "a narrow passage ahead: the path tracker drives";
       }
     }
     const auto& q = m.policy.qPolicy().qValues();

@@ -8,6 +8,7 @@
 #include "drqn/sim/env.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <memory>
@@ -50,12 +51,15 @@ struct Episode {
 // receives its count of take-overs.
 Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
                    bool* steered = nullptr, bool force_steering = false,
-                   const nav::RecoveryConfig* recovery = nullptr, int* recoveries = nullptr) {
+                   const nav::RecoveryConfig* recovery = nullptr, int* recoveries = nullptr,
+                   const nav::TrackerConfig* tracker = nullptr, int* tracked_steps = nullptr) {
   sim::Env env(cfg);
   nav::ModelPolicy model_policy = nav::ModelPolicy::load(model);
   std::optional<nav::WaypointSteering> steering;
   if (model_policy.info().waypoints.enabled || force_steering)
     steering.emplace(model_policy.info().waypoints, cfg.costmap);
+  if (steering && tracker) steering->setTracker(*tracker);
+  if (tracked_steps) *tracked_steps = 0;
   std::unique_ptr<nav::Policy> owned = std::make_unique<nav::ModelPolicy>(std::move(model_policy));
   if (recovery)
     owned = std::make_unique<nav::RecoveryPolicy>(std::move(owned), nav::makeRecoveryController(*recovery, cfg.costmap),
@@ -70,7 +74,12 @@ Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uin
       steering->steer(obs, env.pose().yaw_rad);
       if (steered && obs.state[1] != goal_bearing) *steered = true;
     }
-    const int a = policy.act(obs);
+    int a = policy.act(obs);
+    // As nav::WaypointPolicy: the tracker drives unless the recovery fallback does.
+    if (steering && steering->trackerAction() >= 0 && !policy.fallbackActed()) {
+      a = steering->trackerAction();
+      if (tracked_steps) ++*tracked_steps;
+    }
     e.actions.push_back(a);
     const sim::StepResult r = env.step(a);
     obs = r.observation;
@@ -95,12 +104,15 @@ Odometry odometryOf(const sim::Env& env) {
 Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
                          NavStatus* last_status = nullptr,
                          NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model,
-                         const nav::RecoveryConfig* recovery = nullptr, int* recovering_steps = nullptr) {
+                         const nav::RecoveryConfig* recovery = nullptr, int* recovering_steps = nullptr,
+                         const nav::TrackerConfig* tracker = nullptr, int* tracking_steps = nullptr) {
   sim::Env env(cfg);
   NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
   nc.waypoints = waypoints;
   if (recovery) nc.recovery = *recovery;
+  if (tracker) nc.tracker = *tracker;
   if (recovering_steps) *recovering_steps = 0;
+  if (tracking_steps) *tracking_steps = 0;
   Navigator nav(model, nc);
   env.reset(seed);
   const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
@@ -117,6 +129,8 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
     EXPECT_EQ(sim::actionVelocity(r.diag.action).w_radps, r.command.omega);
     e.actions.push_back(r.diag.action);
     if (recovering_steps && r.diag.recovering) ++*recovering_steps;
+    if (tracking_steps && r.diag.tracking) ++*tracking_steps;
+    EXPECT_FALSE(r.diag.tracking && r.diag.recovering);
     const sim::StepResult s = env.step(r.diag.action);
     e.success = s.info.success;
     e.collision = s.info.collision;
@@ -200,6 +214,45 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithRecovery) {
   EXPECT_GT(total, 0) << "no stall: the test would not notice a missing recovery";
   EXPECT_GT(total_steps, 0) << "the Navigator never reported recovering";
   EXPECT_TRUE(differs) << "recovery changed no action";
+}
+
+// With the passage tracker on (and recovery), the Navigator drives with the tracker on the same
+// steps as nav::WaypointPolicy's rule in the closed loop, in office-like rooms (the row of desks
+// keeps the path near obstacles).
+TEST(Navigator, SameActionsAsTheEnvironmentWithThePassageTracker) {
+  const std::string model = tinyModel("drqn_tracker", rl::drqnConfig(), 19);
+  sim::EnvConfig cfg = randomFamily(0);
+  cfg.scenario.family = sim::Family::Office;
+  nav::RecoveryConfig rc;
+  rc.enabled = true;
+  nav::TrackerConfig tc;
+  tc.enabled = true;
+  int tracked = 0, tracking = 0;
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    int ref_steps = 0, got_steps = 0;
+    const Episode ref = closedLoop(cfg, model, seed, 80, nullptr, true, &rc, nullptr, &tc, &ref_steps);
+    const Episode got = throughNavigator(cfg, model, seed, 80, nullptr, NavigatorConfig::Waypoints::On, &rc, nullptr,
+                                         &tc, &got_steps);
+    ASSERT_GT(ref.actions.size(), 5u);
+    EXPECT_EQ(got.actions, ref.actions);
+    EXPECT_EQ(got_steps, ref_steps);
+    tracked += ref_steps;
+    tracking += got_steps;
+  }
+  EXPECT_GT(tracked, 0) << "the tracker never drove: the test would not notice a missing tracker";
+  // Off with the waypoint steering off: an error naming the key.
+  NavigatorConfig nc;
+  nc.waypoints = NavigatorConfig::Waypoints::Off;
+  nc.tracker.enabled = true;
+  try {
+    nc.validate();
+    FAIL() << "no error";
+  } catch (const NavigatorError& e) {
+    EXPECT_NE(std::string(e.what()).find("tracker.enabled"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{tracker: {speed: 0.5}}")), NavigatorError);
+  EXPECT_TRUE(NavigatorConfig::fromYaml(YAML::Load("{waypoints: on, tracker: {enabled: true, horizon: 1.5}}")).tracker.enabled);
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

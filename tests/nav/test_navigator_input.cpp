@@ -387,6 +387,9 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   c.recovery.window_steps = 31;
   c.recovery.progress_m = 0.45;
   c.recovery.controller = nav::RecoveryConfig::Controller::Greedy;
+  c.tracker.enabled = true;
+  c.tracker.horizon_m = 1.25;
+  c.tracker.speed_mps = 0.4;
   const NavigatorConfig b = NavigatorConfig::fromYaml(YAML::Load(c.toYaml()));
   EXPECT_EQ(b.toYaml(), c.toYaml());
   EXPECT_EQ(b.intrinsics.fx, c.intrinsics.fx);
@@ -402,6 +405,9 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   EXPECT_EQ(b.recovery.window_steps, 31);
   EXPECT_EQ(b.recovery.progress_m, 0.45);
   EXPECT_EQ(b.recovery.controller, nav::RecoveryConfig::Controller::Greedy);
+  EXPECT_TRUE(b.tracker.enabled);
+  EXPECT_EQ(b.tracker.horizon_m, 1.25);
+  EXPECT_EQ(b.tracker.speed_mps, 0.4);
   EXPECT_NEAR(b.max_yaw_jump_rad, 0.4, 1e-15);
   EXPECT_EQ(b.camera().width, 80);
   EXPECT_EQ(b.frame_stack, 3);

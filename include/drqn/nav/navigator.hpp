@@ -5,6 +5,7 @@
 
 #include "drqn/costmap/types.hpp"
 #include "drqn/nav/recovery.hpp"
+#include "drqn/nav/waypoint.hpp"
 #include "drqn/pointcloud/camera.hpp"
 #include "drqn/pointcloud/pipeline.hpp"
 
@@ -72,6 +73,7 @@ struct CameraIntrinsics {
 ///   velocity_source: odometry            # or `command`: which (v, ω) the model sees
 ///   waypoints: model                     # or `on` / `off`: steering by the waypoint planner
 ///   recovery: {enabled: false, window: 25, progress: 0.3, steps: 15}
+///   tracker:  {enabled: false, clearance: 0.5, horizon: 2, lookahead: 0.3, turn: 20, speed: 0.6}
 ///   limits:   {stale_odometry: 0.5, stale_cloud: 0.5, max_frame_gap: 1.0,
 ///              max_pose_jump: 0.3, max_yaw_jump_deg: 30}
 /// fx/fy (with optional cx/cy, default the image centre) and hfov_deg/vfov_deg are
@@ -119,6 +121,11 @@ struct NavigatorConfig {
   /// stalls, the straight-to-goal controller (toward the waypoint when steered) drives instead
   /// of the model. Off by default.
   nav::RecoveryConfig recovery;
+  /// [tracker] {enabled, clearance, horizon, lookahead, turn, speed} (docs/waypoints.md, "Narrow
+  /// passages"): where the planner's path ahead runs near obstacles, a path tracker drives
+  /// instead of the model (the recovery controller, when it drives, comes first). Needs the
+  /// waypoint steering. Off by default.
+  nav::TrackerConfig tracker;
 
   /// The depth camera model of the costmap's clearing: size, a field of view enclosing every
   /// pixel's ray, valid range, mount.
@@ -182,6 +189,7 @@ struct NavDiagnostics {
   int dropped_frames = 0;             ///< frames missing before this one (from the stamp gap and period)
   bool history_restarted = false;     ///< the frame gap exceeded max_frame_gap_s
   bool recovering = false;            ///< the recovery controller chose the action, not the model
+  bool tracking = false;              ///< the passage tracker chose the action, not the model
   double ms_filter = 0, ms_costmap = 0, ms_policy = 0, ms_total = 0;  ///< wall time of this update
 };
 
