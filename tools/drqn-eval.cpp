@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
 
     std::vector<nav::Metrics> all;
     std::vector<std::string> collision_lines, fallback_lines;
-    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps\n";
+    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
       nav::EvalOptions opt;
@@ -283,16 +283,21 @@ int main(int argc, char** argv) {
         } else {
           failures_csv += ",,,,";
         }
-        failures_csv += std::string(",") + (!r.fallback.empty() && r.fallback.back() ? "fallback" : "policy") +
-                        "," + std::to_string(r.fallbackSteps()) + "\n";
+        const int last = r.fallback.empty() ? 0 : r.fallback.back();
+        failures_csv += std::string(",") + (last == 2 ? "tracker" : last == 1 ? "fallback" : "policy") + "," +
+                        std::to_string(r.fallbackSteps() - r.trackerSteps()) + "," + std::to_string(r.trackerSteps()) +
+                        "\n";
       }
       if (recovery_config.enabled || tracker_config.enabled) {
-        long steps = 0, fallback_steps = 0;
-        for (const auto& r : results) steps += r.steps, fallback_steps += r.fallbackSteps();
+        long steps = 0, tracker_steps = 0, recovery_steps = 0;
+        for (const auto& r : results)
+          steps += r.steps, tracker_steps += r.trackerSteps(), recovery_steps += r.fallbackSteps() - r.trackerSteps();
+        auto share = [&](long n) { return steps > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(steps) : 0.0; };
         char line[160];
-        std::snprintf(line, sizeof line, "%s %.1f %% (%ld of %ld)", t.label.c_str(),
-                      steps > 0 ? 100.0 * static_cast<double>(fallback_steps) / static_cast<double>(steps) : 0.0,
-                      fallback_steps, steps);
+        if (tracker_config.enabled)
+          std::snprintf(line, sizeof line, "%s %.1f / %.1f %%", t.label.c_str(), share(tracker_steps), share(recovery_steps));
+        else
+          std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(), share(recovery_steps));
         fallback_lines.push_back(line);
       }
       if (!causes.empty())
@@ -311,7 +316,10 @@ int main(int argc, char** argv) {
           view.title = t.label + " seed " + std::to_string(r.seed) + ": " + outcome + ", " +
                        std::to_string(r.steps) + " steps, return " +
                        std::to_string(static_cast<int>(std::lround(r.episode_return))) +
-                       (r.fallbackSteps() > 0 ? ", fallback " + std::to_string(r.fallbackSteps()) : "");
+                       (r.trackerSteps() > 0 ? ", tracker " + std::to_string(r.trackerSteps()) : "") +
+                       (r.fallbackSteps() > r.trackerSteps()
+                            ? ", fallback " + std::to_string(r.fallbackSteps() - r.trackerSteps())
+                            : "");
           sim::writeImagePng((fs::path(traj_dir) / (t.label + "_seed" + std::to_string(r.seed) + "_" +
                                                     outcome + ".png")).string(),
                              sim::renderTopView(r.scenario, view));
@@ -344,7 +352,8 @@ int main(int argc, char** argv) {
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);
     if (!fallback_lines.empty()) {
-      std::cout << "steps driven by " << (tracker_config.enabled ? "the passage tracker or " : "") << "the recovery fallback:";
+      std::cout << "steps driven by " << (tracker_config.enabled ? "the passage tracker / " : "")
+                << "the recovery fallback:";
       for (std::size_t i = 0; i < fallback_lines.size(); ++i) std::cout << (i ? ", " : " ") << fallback_lines[i];
       std::cout << "\n";
     }

@@ -16,6 +16,12 @@ int EpisodeResult::fallbackSteps() const {
   return n;
 }
 
+int EpisodeResult::trackerSteps() const {
+  int n = 0;
+  for (std::uint8_t f : fallback) n += f == 2;
+  return n;
+}
+
 Metrics summarize(const std::string& scenario, const std::vector<EpisodeResult>& episodes) {
   Metrics m;
   m.scenario = scenario;
@@ -57,7 +63,7 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
     const int a = policy.act(obs);
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);
-    r.fallback.push_back(policy.fallbackActed() ? 1 : 0);
+    r.fallback.push_back(policy.trackerActed() ? 2 : policy.fallbackActed() ? 1 : 0);
     r.trajectory.push_back(s.info.pose);
     r.episode_return += s.reward;
     r.sum_abs_dw += std::fabs(s.info.velocity.w_radps - last_w);

@@ -81,8 +81,29 @@ TEST(Evaluate, StepsOfTheFallbackAreCounted) {
     EXPECT_EQ(r[0].fallback[k], k % 5 >= 3 ? 1 : 0) << "step " << k;
     EXPECT_EQ(r[0].actions[k], k % 5 >= 3 ? 0 : 6) << "step " << k;
   }
+  EXPECT_EQ(r[0].trackerSteps(), 0);
   const auto plain = runEpisodes(env, ScriptedPolicy({6}), opt);
   EXPECT_EQ(plain[0].fallbackSteps(), 0);
+  // A policy whose tracker drove every other step: those steps hold 2.
+  class HalfTracked : public ScriptedPolicy {
+   public:
+    HalfTracked() : ScriptedPolicy({6}) {}
+    int act(const sim::Observation& o) override {
+      ++k_;
+      return ScriptedPolicy::act(o);
+    }
+    std::unique_ptr<Policy> clone() const override { return std::make_unique<HalfTracked>(*this); }
+    bool fallbackActed() const override { return k_ % 2 == 0; }
+    bool trackerActed() const override { return k_ % 2 == 0; }
+
+   private:
+    int k_ = 0;
+  };
+  const auto tracked = runEpisodes(env, HalfTracked(), opt);
+  EXPECT_EQ(tracked[0].trackerSteps(), 100);
+  EXPECT_EQ(tracked[0].fallbackSteps(), 100);
+  EXPECT_EQ(tracked[0].fallback[0], 0);
+  EXPECT_EQ(tracked[0].fallback[1], 2);
   EXPECT_EQ(plain[0].fallback.size(), 200u);
 }
 

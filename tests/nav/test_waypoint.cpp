@@ -308,6 +308,7 @@ TEST(PassageTracker, DrivesThroughAGapStraightAhead) {
   auto p = trackedPolicy(std::make_unique<Fixed>(3, false));
   const int a = p.act(observation(wallWithGap(-0.05, 0.39), 2.5f, 0.0f, 0.0f, 0.0f));
   EXPECT_TRUE(p.tracked());
+  EXPECT_TRUE(p.trackerActed());
   EXPECT_TRUE(p.fallbackActed());
   EXPECT_EQ(a / 7, 3) << "forward at 0.6 m/s, action " << a;
   EXPECT_EQ(a, p.steering().trackerAction());

@@ -28,9 +28,11 @@ struct EpisodeResult {
   sim::Scenario scenario;        ///< the layout the episode ran in
   std::vector<sim::Pose2D> trajectory;  ///< start pose, then the pose after each step
   std::vector<int> actions;
-  /// One flag per step: 1 where the action came from a fallback (Policy::fallbackActed).
+  /// One value per step: 0 where the policy chose the action, 2 where the passage tracker did
+  /// (Policy::trackerActed), 1 where another fallback did (Policy::fallbackActed: recovery).
   std::vector<std::uint8_t> fallback;
-  int fallbackSteps() const;  ///< steps the fallback drove
+  int fallbackSteps() const;  ///< steps a fallback or the tracker drove (values 1 and 2)
+  int trackerSteps() const;   ///< steps the passage tracker drove (value 2)
   std::optional<CollisionCause> cause;  ///< set for a collision
 };
 

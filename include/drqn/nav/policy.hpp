@@ -35,6 +35,9 @@ class Policy {
   /// Whether the last act() returned a fallback controller's action (RecoveryPolicy, also
   /// through wrappers); false for a plain policy.
   virtual bool fallbackActed() const { return false; }
+  /// Whether the last act() returned the passage tracker's action (WaypointPolicy with a
+  /// TrackerConfig); false for a plain policy. Implies fallbackActed().
+  virtual bool trackerActed() const { return false; }
 };
 
 /// Turns toward the goal and drives: ω is the goal bearing per second rounded to the nearest
@@ -154,6 +157,7 @@ class WaypointPolicy : public Policy {
   bool fallbackActed() const override { return tracked_ || inner_->fallbackActed(); }
   /// Whether the last act() returned the passage tracker's action.
   bool tracked() const { return tracked_; }
+  bool trackerActed() const override { return tracked_; }
   const Policy& inner() const { return *inner_; }
   const WaypointSteering& steering() const { return steering_; }
 
