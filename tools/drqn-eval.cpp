@@ -105,8 +105,10 @@ int main(int argc, char** argv) {
   app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
                "waypoints: plan on the newest costmap alone instead of the episode's map");
   nav::TrackerConfig tracker_config;
+  bool no_tracker = false;
   app.add_flag("--tracker", tracker_config.enabled,
                "waypoints: a path tracker drives through narrow passages of the planner's path (docs/waypoints.md)");
+  app.add_flag("--no-tracker", no_tracker, "no passage tracker even if the model was trained with one");
   app.add_option("--tracker-clearance", tracker_config.clearance_m,
                  "tracker: a path point this near an obstacle is narrow, m")
       ->capture_default_str();
@@ -213,6 +215,17 @@ int main(int argc, char** argv) {
     }
     waypoint_config.enabled = waypoints;
     waypoint_config.period_s = base.robot.period_s;
+    if (tracker_config.enabled && no_tracker) throw nav::Error("--tracker and --no-tracker exclude each other");
+    if (model_policy && model_policy->info().tracker.enabled && waypoints && !no_tracker && !tracker_config.enabled) {
+      // Trained with the passage tracker: the trained tracker, unless options override its keys.
+      const nav::TrackerConfig trained = model_policy->info().tracker;
+      if (app.count("--tracker-clearance") == 0) tracker_config.clearance_m = trained.clearance_m;
+      if (app.count("--tracker-horizon") == 0) tracker_config.horizon_m = trained.horizon_m;
+      if (app.count("--tracker-lookahead") == 0) tracker_config.lookahead_m = trained.lookahead_m;
+      if (app.count("--tracker-turn") == 0) tracker_config.turn_deg = trained.turn_deg;
+      if (app.count("--tracker-speed") == 0) tracker_config.speed_mps = trained.speed_mps;
+      tracker_config.enabled = true;
+    }
     if (!waypoints && (tracker_config.enabled || app.count("--tracker-clearance") + app.count("--tracker-horizon") +
                                                       app.count("--tracker-lookahead") + app.count("--tracker-turn") +
                                                       app.count("--tracker-speed") > 0))

@@ -111,6 +111,18 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
       w.validate();
     }
   }
+  if (const auto* tr = get("tracker")) {
+    TrackerConfig& t = info.tracker;
+    t.enabled = *tr == "1";
+    if (t.enabled) {
+      t.clearance_m = number("tracker.clearance");
+      t.horizon_m = number("tracker.horizon");
+      t.lookahead_m = number("tracker.lookahead");
+      t.turn_deg = number("tracker.turn");
+      t.speed_mps = number("tracker.speed");
+      t.validate();
+    }
+  }
   return info;
 }
 

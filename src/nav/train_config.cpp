@@ -159,7 +159,7 @@ void TrainConfig::validate() const {
 
 TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& base_dir) {
   TrainConfig c;
-  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "waypoints", "env"});
+  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "waypoints", "tracker", "env"});
   read(root, "", "seed", c.seed);
   read(root, "", "algorithm", c.algorithm);
   if (c.algorithm != "dqn" && c.algorithm != "ppo") bad("algorithm", "'" + c.algorithm + "' is neither dqn nor ppo");
@@ -318,6 +318,15 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   } catch (const std::exception& e) {
     throw Error(e.what());
   }
+  try {
+    c.tracker = TrackerConfig::fromYaml(root["tracker"]);
+  } catch (const std::exception& e) {
+    throw Error(e.what());
+  }
+  if (c.tracker.enabled && !c.waypoints.enabled)
+    throw Error("tracker.enabled: the passage tracker follows the waypoint planner's path; set waypoints.enabled");
+  if (c.tracker.enabled && c.algorithm == "ppo")
+    throw Error("tracker.enabled: the tracker's actions are off-policy; it needs algorithm dqn");
   c.env_node = root["env"] ? YAML::Clone(root["env"]) : YAML::Node(YAML::NodeType::Map);
   try {
     c.env = sim::EnvConfig::fromYaml(c.env_node, base_dir);
@@ -438,6 +447,14 @@ YAML::Node TrainConfig::toYaml() const {
   wp["lookahead"] = waypoints.lookahead_m;
   wp["world_size"] = waypoints.world_size_m;
   root["waypoints"] = wp;
+  YAML::Node tr;
+  tr["enabled"] = tracker.enabled;
+  tr["clearance"] = tracker.clearance_m;
+  tr["horizon"] = tracker.horizon_m;
+  tr["lookahead"] = tracker.lookahead_m;
+  tr["turn"] = tracker.turn_deg;
+  tr["speed"] = tracker.speed_mps;
+  root["tracker"] = tr;
   root["env"] = env_node;
   return root;
 }

@@ -145,7 +145,10 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
   for (int i = 0; i < config_.train.num_envs; ++i) {
     slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, config_.seed));
-    if (config_.waypoints.enabled) slots_.back()->steering.emplace(waypointConfig(), config_.env.costmap);
+    if (config_.waypoints.enabled) {
+      slots_.back()->steering.emplace(waypointConfig(), config_.env.costmap);
+      slots_.back()->steering->setTracker(config_.tracker);
+    }
   }
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;
@@ -210,7 +213,7 @@ void Trainer::saveModel(const std::string& path) const {
        << "\nstored_state=" << (!ppo_ && config_.agent.stored_state ? 1 : 0) << "\n"
        << (config_.train.init_model.empty() ? "" : "init_model=" + config_.train.init_model + "\n")
        << sensingMetadata(config_.env.costmap, config_.env.pipeline) << shieldMetadata(config_.shield)
-       << waypointMetadata(config_.waypoints);
+       << waypointMetadata(config_.waypoints) << trackerMetadata(config_.tracker);
   rl::saveModel(network(), path, meta.str());
 }
 
@@ -287,6 +290,9 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       const bool explore = s.rng.uniform() < eps;
       const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
       action = explore ? random_action : s.selector.greedy(model);
+      // The passage tracker takes the narrow stretches (the network still evaluates every step,
+      // so its recurrent state stays whole); exploring steps stay random.
+      if (!explore && s.steering && s.steering->trackerAction() >= 0) action = s.steering->trackerAction();
       if (shield_) {
         // Through the shield: a vetoed choice becomes the best safe action (explore: a
         // random safe one, drawn from the same uniform variate).
@@ -438,8 +444,10 @@ void Trainer::evaluate() {
   if (shield_) policy.setShield(*shield_);
   std::unique_ptr<Policy> steered;
   if (config_.waypoints.enabled) {
-    steered = std::make_unique<WaypointPolicy>(std::make_unique<ModelPolicy>(std::move(policy)), waypointConfig(),
-                                               config_.env.costmap);
+    auto waypoint = std::make_unique<WaypointPolicy>(std::make_unique<ModelPolicy>(std::move(policy)),
+                                                     waypointConfig(), config_.env.costmap);
+    waypoint->setTracker(config_.tracker);
+    steered = std::move(waypoint);
   }
   const Policy& acting = steered ? *steered : static_cast<const Policy&>(policy);
   EvalOptions opt;

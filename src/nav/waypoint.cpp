@@ -127,6 +127,16 @@ std::string waypointMetadata(const WaypointConfig& c) {
   return buf;
 }
 
+std::string trackerMetadata(const TrackerConfig& c) {
+  if (!c.enabled) return "";
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "tracker=1\ntracker.clearance=%.17g\ntracker.horizon=%.17g\ntracker.lookahead=%.17g\n"
+                "tracker.turn=%.17g\ntracker.speed=%.17g\n",
+                c.clearance_m, c.horizon_m, c.lookahead_m, c.turn_deg, c.speed_mps);
+  return buf;
+}
+
 WaypointPlanner::WaypointPlanner(const WaypointConfig& config, int cells, double resolution_m)
     : config_(config), cells_(cells), resolution_m_(resolution_m) {
   config_.validate();

@@ -152,6 +152,16 @@ TEST(Configs, FifthFineTuningRaisesTheReplayRatioOfTheSecond) {
   EXPECT_EQ(fs::path(ft5.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
 }
 
+TEST(Configs, SixthFineTuningTrainsTheSecondInsideTheMainJobsController) {
+  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft6 = load("cpu-finetune6.yaml");
+  EXPECT_EQ(differences(ft2, ft6), (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model",
+                                                          "waypoints.enabled", "tracker.enabled"}));
+  EXPECT_TRUE(ft6.waypoints.enabled);
+  EXPECT_TRUE(ft6.tracker.enabled);
+  EXPECT_EQ(ft6.seed, 6u);
+  EXPECT_EQ(fs::path(ft6.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
+}
+
 // The scenario files under data/scenarios/ (examples and the held-out layouts) load and validate.
 TEST(Configs, EveryShippedScenarioLoads) {
   const fs::path dir = fs::path(DRQN_SOURCE_DIR) / "data" / "scenarios";

@@ -64,6 +64,9 @@ TEST(TrainConfig, BadValuesNameTheKey) {
   EXPECT_EQ(message("{train: {office_share: 0.2, coffee_share: 0.3}}"), "no error");
   EXPECT_NE(message("{train: {mix_after_curriculum: true}}").find("train.mix_after_curriculum"), std::string::npos);
   EXPECT_NE(message("{train: {eval_families: [random, random]}}").find("twice"), std::string::npos);
+  EXPECT_NE(message("{tracker: {enabled: true}}").find("tracker.enabled"), std::string::npos);
+  EXPECT_NE(message("{tracker: {speed: 0.5}}").find("speed"), std::string::npos);
+  EXPECT_EQ(message("{waypoints: {enabled: true}, tracker: {enabled: true, horizon: 1.5}}"), "no error");
   EXPECT_NE(message("{train: {eval_families: [random, kitchen]}}").find("train.eval_families"), std::string::npos);
   EXPECT_NE(message("{train: {eval_families: office}}").find("train.eval_families"), std::string::npos);
   EXPECT_EQ(message("{train: {office_share: 0.2, mix_after_curriculum: true, eval_families: [coffee, office]}}"),
@@ -151,13 +154,14 @@ TEST(Trainer, RefusesToOverwriteARun) {
 }
 
 // Also with office-like and coffee-like episodes mixed in (their running episodes are rebuilt
-// from the seed on resume), and steered by waypoints (the episode maps are rebuilt with them).
+// from the seed on resume), and steered by waypoints with the passage tracker (the episode maps
+// are rebuilt with them).
 class TrainerResume : public ::testing::TestWithParam<std::pair<double, bool>> {};
 
 TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
   TrainConfig c = tinyConfig();
   c.train.office_share = c.train.coffee_share = GetParam().first;
-  c.waypoints.enabled = GetParam().second;
+  c.waypoints.enabled = c.tracker.enabled = GetParam().second;
   c.train.learning_starts = 40;
   c.train.eval_every = 0;
   c.train.total_env_steps = 240;
@@ -194,6 +198,35 @@ TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
 INSTANTIATE_TEST_SUITE_P(Trainer, TrainerResume,
                          ::testing::Values(std::make_pair(0.0, false), std::make_pair(0.3, false),
                                            std::make_pair(0.3, true)));
+
+// Trained with the passage tracker in office-like rooms: it takes actions (the run differs from
+// one without it), and the saved model records it.
+TEST(Trainer, PassageTrackerActsAndIsRecorded) {
+  TrainConfig c = tinyConfig();
+  c.train.office_share = 0.9;
+  c.waypoints.enabled = true;
+  c.train.learning_starts = 40;
+  c.train.eval_every = 0;
+  c.train.total_env_steps = 120;
+  std::atomic<bool> stop{false};
+  const fs::path plain = freshDir("waypoints_only"), tracked = freshDir("tracker");
+  {
+    Trainer t(c, plain.string(), false);
+    t.run(stop, {});
+  }
+  c.tracker.enabled = true;
+  {
+    Trainer t(c, tracked.string(), false);
+    t.run(stop, {});
+    t.saveModel((tracked / "final.bin").string());
+  }
+  EXPECT_NE(bytesOf(plain / "log.csv"), bytesOf(tracked / "log.csv"));
+  const ModelPolicy m = ModelPolicy::load((tracked / "final.bin").string());
+  EXPECT_TRUE(m.info().waypoints.enabled);
+  EXPECT_TRUE(m.info().tracker.enabled);
+  EXPECT_DOUBLE_EQ(m.info().tracker.horizon_m, c.tracker.horizon_m);
+  EXPECT_DOUBLE_EQ(m.info().tracker.speed_mps, c.tracker.speed_mps);
+}
 
 TEST(Trainer, CheckpointOfAnotherArchitectureIsAClearError) {
   TrainConfig c = tinyConfig();

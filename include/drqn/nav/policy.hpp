@@ -87,6 +87,9 @@ struct ModelInfo {
   /// `waypoints=1` with `waypoints.*`: trained steered by the waypoint planner
   /// (docs/waypoints.md), which drqn-eval then switches on.
   WaypointConfig waypoints;
+  /// `tracker=1` with `tracker.*`: trained with the passage tracker taking the narrow stretches,
+  /// which drqn-eval then switches on.
+  TrackerConfig tracker;
 };
 
 /// Reads ModelInfo from a model file's metadata text (unknown keys are ignored).

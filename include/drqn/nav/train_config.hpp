@@ -87,6 +87,10 @@ struct TrainConfig {
   /// and learns from, in training and in the held-out evaluations, carries the waypoint's
   /// bearing; the saved model records it, and drqn-eval then steers it the same way.
   WaypointConfig waypoints;
+  /// The passage tracker (docs/waypoints.md, "Narrow passages"; needs waypoints, dqn): where the
+  /// path ahead is narrow, the tracker's action is taken instead of the greedy one (exploring
+  /// steps stay random) and learned from; the saved model records it.
+  TrackerConfig tracker;
   sim::EnvConfig env;
 
   bool isPpo() const { return algorithm == "ppo"; }
@@ -101,7 +105,7 @@ struct TrainConfig {
   bool mixesFamilies(int level) const;
   /// Parses the file layout of data/configs/*.yaml: seed, algorithm, network, architecture,
   /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, shield {...},
-  /// waypoints {...}, env {...}
+  /// waypoints {...}, tracker {...}, env {...}
   /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
   /// other algorithm throw Error naming the key ("agent.learning_rate: ...").
   static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");

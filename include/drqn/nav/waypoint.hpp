@@ -115,6 +115,10 @@ struct TrackerConfig {
   static TrackerConfig fromYaml(const YAML::Node& node);
 };
 
+/// The keys of an enabled TrackerConfig as model metadata lines (`tracker=1`, `tracker.*`;
+/// empty when off).
+std::string trackerMetadata(const TrackerConfig& config);
+
 /// Rewrites observations so that their goal bearing is the waypoint's (the distance stays the
 /// goal's; maps and velocities are unchanged). With config.memory it keeps the episode map
 /// (reset() clears it at an episode's start): the robot's heading θ is the sum of ω·period
