@@ -226,14 +226,12 @@ int main(int argc, char** argv) {
       if (app.count("--tracker-speed") == 0) tracker_config.speed_mps = trained.speed_mps;
       tracker_config.enabled = true;
     }
-    if (!waypoints && (tracker_config.enabled || app.count("--tracker-clearance") + app.count("--tracker-horizon") +
-                                                      app.count("--tracker-lookahead") + app.count("--tracker-turn") +
-                                                      app.count("--tracker-speed") > 0))
+    const std::size_t tracker_options = app.count("--tracker-clearance") + app.count("--tracker-horizon") +
+                                        app.count("--tracker-lookahead") + app.count("--tracker-turn") +
+                                        app.count("--tracker-speed");
+    if (!waypoints && (tracker_config.enabled || tracker_options > 0))
       throw nav::Error("--tracker and the --tracker-* options need --waypoints");
-    if (!tracker_config.enabled && (app.count("--tracker-clearance") + app.count("--tracker-horizon") +
-                                    app.count("--tracker-lookahead") + app.count("--tracker-turn") +
-                                    app.count("--tracker-speed")) > 0)
-      throw nav::Error("the --tracker-* options need --tracker");
+    if (!tracker_config.enabled && tracker_options > 0) throw nav::Error("the --tracker-* options need --tracker");
     if (waypoints) {
       auto steered = std::make_unique<nav::WaypointPolicy>(std::move(policy), waypoint_config, base.costmap);
       steered->setTracker(tracker_config);

@@ -415,8 +415,9 @@ void WaypointSteering::track(const std::uint8_t* map, double px, double py, doub
   if (!tracker_.enabled) return;
   const int n = planner_.cells();
   const double res = resolution_m_, half = 0.5 * n * res;
-  // The polyline robot -> path cell centres -> goal.
-  std::vector<std::array<double, 2>> line;
+  // The polyline robot -> path cell centres -> goal (a buffer kept across steps).
+  std::vector<std::array<double, 2>>& line = track_line_;
+  line.clear();
   line.push_back({px, py});
   line.insert(line.end(), last_.path.begin(), last_.path.end());
   line.push_back({gx, gy});

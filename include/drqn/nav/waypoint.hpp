@@ -157,6 +157,7 @@ class WaypointSteering {
   WaypointConfig config_;
   TrackerConfig tracker_;
   int tracker_action_ = -1;
+  std::vector<std::array<double, 2>> track_line_;  // track()'s polyline, reused
   int local_cells_ = 60;
   double resolution_m_ = 0.1;
   WaypointPlanner planner_;
