@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--threads", cfg.threads, "threads for the outlier removal")->capture_default_str();
   app.add_flag("--reference-pcl", cfg.reference_pcl, "run PCL's own filters instead");
+  app.add_option("--rescue-neighbors", cfg.rescue_neighbors,
+                 "keep a voxel the outlier removal drops when this many others lie within --rescue-radius (0: off)")
+      ->capture_default_str();
+  app.add_option("--rescue-radius", cfg.rescue_radius_m, "radius of the rescue, m")->capture_default_str();
   app.add_flag("--timing", timing, "print 'timing: voxel=<ms> sor=<ms> height=<ms> total=<ms>'");
   app.add_option("--repeat", repeat, "runs to take the timing medians over")
       ->check(CLI::PositiveNumber)

@@ -387,7 +387,8 @@ std::string NavigatorConfig::toYaml() const {
     << "pipeline:\n"
     << "  leaf: " << num(pipeline.leaf_m) << "\n  sor_k: " << pipeline.sor_k << "\n  sor_std: " << num(pipeline.sor_std)
     << "\n  max_height: " << num(pipeline.max_height_m) << "\n  reference_pcl: " << (pipeline.reference_pcl ? "true" : "false")
-    << "\n  threads: " << pipeline.threads << "\n"
+    << "\n  threads: " << pipeline.threads << "\n  rescue_neighbors: " << pipeline.rescue_neighbors
+    << "\n  rescue_radius: " << num(pipeline.rescue_radius_m) << "\n"
     << "costmap:\n"
     << "  size: " << num(costmap.size_m) << "\n  resolution: " << num(costmap.resolution_m)
     << "\n  floor_height: " << num(costmap.floor_height_m) << "\n  max_height: " << num(costmap.max_height_m)

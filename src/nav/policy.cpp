@@ -88,6 +88,15 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
     info.sor_k = static_cast<int>(k);
   }
   if (get("pipeline.sor_std")) info.sor_std = number("pipeline.sor_std");
+  if (get("pipeline.rescue_neighbors")) {
+    const double n = number("pipeline.rescue_neighbors");
+    if (n < 0 || n > 1e6 || n != std::floor(n)) {
+      throw Error("model metadata: pipeline.rescue_neighbors = '" + *get("pipeline.rescue_neighbors") + "' is not a neighbour count");
+    }
+    info.rescue_neighbors = static_cast<int>(n);
+    info.rescue_radius_m = number("pipeline.rescue_radius");
+    if (!(info.rescue_radius_m > 0)) throw Error("model metadata: pipeline.rescue_radius must be positive");
+  }
   if (const auto* sh = get("shield")) {
     info.shield.enabled = *sh == "1";
     if (info.shield.enabled) {
@@ -137,7 +146,13 @@ std::string sensingMetadata(const costmap::CostmapConfig& costmap, const pointcl
     out = buf;
   }
   std::snprintf(buf, sizeof buf, "pipeline.sor_k=%d\npipeline.sor_std=%.17g\n", pipeline.sor_k, pipeline.sor_std);
-  return out + buf;
+  out += buf;
+  if (pipeline.rescue_neighbors > 0) {
+    std::snprintf(buf, sizeof buf, "pipeline.rescue_neighbors=%d\npipeline.rescue_radius=%.17g\n", pipeline.rescue_neighbors,
+                  static_cast<double>(pipeline.rescue_radius_m));
+    out += buf;
+  }
+  return out;
 }
 
 std::string shieldMetadata(const ShieldConfig& shield) {
@@ -227,6 +242,8 @@ void ModelPolicy::applySensing(sim::EnvConfig& env) const {
   }
   env.pipeline.sor_k = info_.sor_k;
   env.pipeline.sor_std = info_.sor_std;
+  env.pipeline.rescue_neighbors = info_.rescue_neighbors;
+  env.pipeline.rescue_radius_m = static_cast<float>(info_.rescue_radius_m);
 }
 
 int ModelPolicy::act(const sim::Observation& observation) {

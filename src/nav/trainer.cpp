@@ -184,11 +184,13 @@ void Trainer::initFromModel(const std::string& path) {
     throw Error(key + ": " + e.what());
   }
   if (!config_.train.init_model_refilter &&
-      (info.sor_k != config_.env.pipeline.sor_k || info.sor_std != config_.env.pipeline.sor_std)) {
+      (info.sor_k != config_.env.pipeline.sor_k || info.sor_std != config_.env.pipeline.sor_std ||
+       info.rescue_neighbors != config_.env.pipeline.rescue_neighbors)) {
     std::ostringstream os;
     os << key << ": trained with the outlier filter at k = " << info.sor_k << ", sigma " << info.sor_std
-       << "; this run's env.pipeline has k = " << config_.env.pipeline.sor_k << ", sigma "
-       << config_.env.pipeline.sor_std << " (train.init_model_refilter: true fine-tunes onto it)";
+       << ", rescue " << info.rescue_neighbors << "; this run's env.pipeline has k = " << config_.env.pipeline.sor_k
+       << ", sigma " << config_.env.pipeline.sor_std << ", rescue " << config_.env.pipeline.rescue_neighbors
+       << " (train.init_model_refilter: true fine-tunes onto it)";
     throw Error(os.str());
   }
   try {

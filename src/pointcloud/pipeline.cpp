@@ -41,6 +41,10 @@ void PipelineConfig::validate() const {
     os << "pipeline config: max_height must be finite, got " << max_height_m;
   } else if (threads < 1) {
     os << "pipeline config: threads must be >= 1, got " << threads;
+  } else if (rescue_neighbors < 0) {
+    os << "pipeline config: rescue_neighbors must be >= 0, got " << rescue_neighbors;
+  } else if (!(std::isfinite(rescue_radius_m) && rescue_radius_m > 0.f)) {
+    os << "pipeline config: rescue_radius must be positive, got " << rescue_radius_m;
   } else {
     return;
   }
@@ -52,7 +56,8 @@ PipelineConfig PipelineConfig::fromYaml(const YAML::Node& node) {
   if (!node || node.IsNull()) return c;
   if (!node.IsMap()) throw Error("pipeline config: expected a map");
   static const std::set<std::string> known = {"leaf", "sor_k", "sor_std", "max_height",
-                                              "reference_pcl", "threads"};
+                                              "reference_pcl", "threads", "rescue_neighbors",
+                                              "rescue_radius"};
   for (const auto& kv : node) {
     const auto key = kv.first.as<std::string>();
     if (!known.count(key)) {
@@ -66,6 +71,8 @@ PipelineConfig PipelineConfig::fromYaml(const YAML::Node& node) {
   if (node["max_height"]) c.max_height_m = readKey<float>(node, "max_height");
   if (node["reference_pcl"]) c.reference_pcl = readKey<bool>(node, "reference_pcl");
   if (node["threads"]) c.threads = readKey<int>(node, "threads");
+  if (node["rescue_neighbors"]) c.rescue_neighbors = readKey<int>(node, "rescue_neighbors");
+  if (node["rescue_radius"]) c.rescue_radius_m = readKey<float>(node, "rescue_radius");
   c.validate();
   return c;
 }
@@ -101,7 +108,27 @@ void Pipeline::run(const Cloud& in, Cloud& out) {
   }
   timing_.voxel_ms = msSince(t0);
   const auto t1 = Clock::now();
-  if (config_.reference_pcl) {
+  if (config_.rescue_neighbors > 0) {
+    if (config_.reference_pcl) {
+      reference::statisticalOutlierRemovalKeep(voxelized_, config_.sor_k, config_.sor_std, keep_);
+      reference::radiusOutlierRemovalKeep(voxelized_, config_.rescue_radius_m, config_.rescue_neighbors, keep_);
+    } else {
+      sor_.filter(voxelized_, inliers_, config_.threads);
+      const auto& mean = sor_.meanDistances();
+      if (mean.size() != voxelized_.size()) throw Error("pipeline: the voxel grid returned non-finite points");
+      keep_.resize(mean.size());
+      for (std::size_t i = 0; i < mean.size(); ++i) keep_[i] = !(mean[i] > sor_.threshold());
+      radiusRescue(voxelized_, config_.rescue_radius_m, config_.rescue_neighbors, counter_, keep_);
+    }
+    inliers_.clear();
+    inliers_.header = voxelized_.header;
+    for (std::size_t i = 0; i < voxelized_.size(); ++i) {
+      if (keep_[i]) inliers_.push_back(voxelized_[i]);
+    }
+    inliers_.width = static_cast<std::uint32_t>(inliers_.size());
+    inliers_.height = 1;
+    inliers_.is_dense = true;
+  } else if (config_.reference_pcl) {
     reference::statisticalOutlierRemoval(voxelized_, config_.sor_k, config_.sor_std, inliers_);
   } else {
     sor_.filter(voxelized_, inliers_, config_.threads);

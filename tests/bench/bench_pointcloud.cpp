@@ -108,11 +108,38 @@ void BM_PipelineDrqn(benchmark::State& state) {
   label(state, in);
 }
 
+// The radius rescue on every voxel (an all-zero mask): PCL's RadiusOutlierRemoval against
+// the hashed-grid counter, radius 0.075 m, 2 neighbours.
+void BM_RescuePcl(benchmark::State& state) {
+  const Cloud& in = voxelized(static_cast<int>(state.range(0)));
+  std::vector<char> keep;
+  for (auto _ : state) {
+    keep.assign(in.size(), 0);
+    reference::radiusOutlierRemovalKeep(in, 0.075f, 2, keep);
+    benchmark::DoNotOptimize(keep.data());
+  }
+  label(state, in);
+}
+
+void BM_RescueDrqn(benchmark::State& state) {
+  const Cloud& in = voxelized(static_cast<int>(state.range(0)));
+  std::vector<char> keep;
+  RadiusCounter counter;
+  for (auto _ : state) {
+    keep.assign(in.size(), 0);
+    radiusRescue(in, 0.075f, 2, counter, keep);
+    benchmark::DoNotOptimize(keep.data());
+  }
+  label(state, in);
+}
+
 BENCHMARK(BM_VoxelPcl)->ArgName("frame")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoxelDrqn)->ArgName("frame")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SorPcl)->ArgName("frame")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SorDrqn)->ArgNames({"frame", "threads"})->ArgsProduct({{0, 1}, {1, 2}})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RescuePcl)->ArgName("frame")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RescueDrqn)->ArgName("frame")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PipelinePcl)->ArgName("frame")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PipelineDrqn)->ArgNames({"frame", "threads"})->ArgsProduct({{0, 1}, {1, 2}})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
@@ -132,11 +159,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     std::printf("\nratio = PCL time / drqn time (same binary, same input)\n");
     const char* frames[2] = {"80x60", "640x480"};
-    for (const char* stage : {"Voxel", "Sor", "Pipeline"}) {
+    for (const char* stage : {"Voxel", "Sor", "Rescue", "Pipeline"}) {
       for (int f = 0; f < 2; ++f) {
         const std::string pcl = "BM_" + std::string(stage) + "Pcl/frame:" + std::to_string(f);
         const std::string one = "BM_" + std::string(stage) + "Drqn/frame:" + std::to_string(f);
-        const bool threaded = std::string(stage) != "Voxel";
+        const bool threaded = std::string(stage) == "Sor" || std::string(stage) == "Pipeline";
         const std::string t1 = threaded ? one + "/threads:1/real_time" : one;
         const std::string t2 = one + "/threads:2/real_time";
         if (!times_.count(pcl) || !times_.count(t1)) continue;

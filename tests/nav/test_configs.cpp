@@ -295,6 +295,8 @@ TEST(Configs, TheOutlierFilterAndTheShieldTravelWithTheModel) {
   TrainConfig c = TrainConfig::load((kConfigs / "tiny.yaml").string());
   c.env.pipeline.sor_k = 10;
   c.env.pipeline.sor_std = 1.5;
+  c.env.pipeline.rescue_neighbors = 2;
+  c.env.pipeline.rescue_radius_m = 0.1f;
   c.shield.enabled = true;
   c.shield.horizon_s = 0.6;
   c.shield.margin_m = 0.02;
@@ -307,6 +309,8 @@ TEST(Configs, TheOutlierFilterAndTheShieldTravelWithTheModel) {
   const ModelPolicy model = ModelPolicy::load((dir / "model.bin").string());
   EXPECT_EQ(model.info().sor_k, 10);
   EXPECT_DOUBLE_EQ(model.info().sor_std, 1.5);
+  EXPECT_EQ(model.info().rescue_neighbors, 2);
+  EXPECT_DOUBLE_EQ(model.info().rescue_radius_m, static_cast<double>(0.1f));
   ASSERT_TRUE(model.shield().has_value());
   EXPECT_DOUBLE_EQ(model.shield()->config().horizon_s, 0.6);
   EXPECT_DOUBLE_EQ(model.shield()->config().margin_m, 0.02);
@@ -314,14 +318,21 @@ TEST(Configs, TheOutlierFilterAndTheShieldTravelWithTheModel) {
   model.applySensing(env);
   EXPECT_EQ(env.pipeline.sor_k, 10);
   EXPECT_DOUBLE_EQ(env.pipeline.sor_std, 1.5);
+  EXPECT_EQ(env.pipeline.rescue_neighbors, 2);
+  EXPECT_FLOAT_EQ(env.pipeline.rescue_radius_m, 0.1f);
 
   const rl::Network<float> net(c.agent.network, 3);
   rl::saveModel(net, (dir / "old.bin").string(), "agent=dqn\ncostmap.slice_2d=0\n");
   const ModelPolicy old = ModelPolicy::load((dir / "old.bin").string());
   EXPECT_EQ(old.info().sor_k, 50);
   EXPECT_DOUBLE_EQ(old.info().sor_std, 1.0);
+  EXPECT_EQ(old.info().rescue_neighbors, 0);
   EXPECT_FALSE(old.shield().has_value());
   rl::saveModel(net, (dir / "bad.bin").string(), "agent=dqn\npipeline.sor_k=2.5\n");
+  EXPECT_THROW(ModelPolicy::load((dir / "bad.bin").string()), Error);
+  rl::saveModel(net, (dir / "bad.bin").string(), "agent=dqn\npipeline.rescue_neighbors=-1\npipeline.rescue_radius=0.1\n");
+  EXPECT_THROW(ModelPolicy::load((dir / "bad.bin").string()), Error);
+  rl::saveModel(net, (dir / "bad.bin").string(), "agent=dqn\npipeline.rescue_neighbors=2\npipeline.rescue_radius=0\n");
   EXPECT_THROW(ModelPolicy::load((dir / "bad.bin").string()), Error);
   rl::saveModel(net, (dir / "bad.bin").string(), "agent=dqn\nshield=1\nshield.horizon=-1\nshield.margin=0\n");
   EXPECT_THROW(ModelPolicy::load((dir / "bad.bin").string()), Error);

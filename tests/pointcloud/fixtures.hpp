@@ -91,4 +91,23 @@ inline std::vector<NamedCloud> equalityClouds() {
   return v;
 }
 
+/// The pipeline at `config` and the same chain of PCL's filters (reference_pcl) give the same
+/// points on every equality cloud; returns the project's outputs.
+inline std::vector<Cloud> expectSameAsPclChain(PipelineConfig config) {
+  config.reference_pcl = false;
+  PipelineConfig pcl_config = config;
+  pcl_config.reference_pcl = true;
+  Pipeline ours(config), pcl_chain(pcl_config);
+  std::vector<Cloud> outputs;
+  for (const auto& [name, cloud] : equalityClouds()) {
+    SCOPED_TRACE(name);
+    Cloud a, b;
+    ours.run(cloud, a);
+    pcl_chain.run(cloud, b);
+    expectSameCloud(a, b);
+    outputs.push_back(a);
+  }
+  return outputs;
+}
+
 }  // namespace drqn::pointcloud::test

@@ -6,16 +6,8 @@ namespace drqn::pointcloud::test {
 namespace {
 
 TEST(Pipeline, SameOutputAsThePclChain) {
-  PipelineConfig ours_cfg, pcl_cfg;
-  pcl_cfg.reference_pcl = true;
-  Pipeline ours(ours_cfg), pcl_chain(pcl_cfg);
-  for (const auto& [name, cloud] : equalityClouds()) {
-    SCOPED_TRACE(name);
-    Cloud a, b;
-    ours.run(cloud, a);
-    pcl_chain.run(cloud, b);
-    expectSameCloud(a, b);
-    for (const auto& p : a) EXPECT_LE(p.z, 1.35f);
+  for (const auto& out : expectSameAsPclChain(PipelineConfig{})) {
+    for (const auto& p : out) EXPECT_LE(p.z, 1.35f);
   }
 }
 
@@ -66,9 +58,13 @@ TEST(PipelineConfig, FromYaml) {
   EXPECT_EQ(cfg.sor_k, 20);
   EXPECT_DOUBLE_EQ(cfg.sor_std, 2.0);
   EXPECT_FLOAT_EQ(cfg.max_height_m, 1.2f);
+  const auto rescue = PipelineConfig::fromYaml(YAML::Load("{rescue_neighbors: 2, rescue_radius: 0.1}"));
+  EXPECT_EQ(rescue.rescue_neighbors, 2);
+  EXPECT_FLOAT_EQ(rescue.rescue_radius_m, 0.1f);
   const auto defaults = PipelineConfig::fromYaml(YAML::Load("{}"));
   EXPECT_FLOAT_EQ(defaults.leaf_m, 0.05f);
   EXPECT_EQ(defaults.sor_k, 50);
+  EXPECT_EQ(defaults.rescue_neighbors, 0);
 }
 
 TEST(PipelineConfig, BadValuesNameTheKey) {
@@ -86,6 +82,8 @@ TEST(PipelineConfig, BadValuesNameTheKey) {
   EXPECT_NE(message("{sor_k: many}").find("sor_k"), std::string::npos);
   EXPECT_NE(message("{leef: 0.05}").find("leef"), std::string::npos);
   EXPECT_NE(message("{threads: 0}").find("threads"), std::string::npos);
+  EXPECT_NE(message("{rescue_neighbors: -1}").find("rescue_neighbors"), std::string::npos);
+  EXPECT_NE(message("{rescue_radius: 0}").find("rescue_radius"), std::string::npos);
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ struct CameraIntrinsics {
 ///   camera:   {width, height, fx, fy, cx, cy | hfov_deg, vfov_deg, min_range, max_range,
 ///              mount: {x, y, z (m), roll, pitch, yaw (degrees)}}
 ///   robot:    {radius, height}           # sets costmap.robot_radius and pipeline.max_height
-///   pipeline: {leaf, sor_k, sor_std, max_height, reference_pcl, threads}  # PipelineConfig::fromYaml
+///   pipeline: {leaf, sor_k, sor_std, max_height, reference_pcl, threads, rescue_neighbors, rescue_radius}  # PipelineConfig::fromYaml
 ///   costmap:  {size, resolution, floor_height, max_height, robot_radius, ...}  # CostmapConfig::fromYaml
 ///   frame_stack: 3                       # costmap images per observation
 ///   period: 0.2                          # control period the model was trained with, s

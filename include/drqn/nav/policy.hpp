@@ -81,6 +81,10 @@ struct ModelInfo {
   /// (files without the keys: the defaults 50 and 1.0).
   int sor_k = 50;
   double sor_std = 1.0;
+  /// `pipeline.rescue_neighbors`, `pipeline.rescue_radius`: the radius rescue of the outlier
+  /// filter (docs/pointcloud.md), written only when on; absent: off.
+  int rescue_neighbors = 0;
+  double rescue_radius_m = 0.075;
   /// `shield=1` with `shield.horizon`, `shield.margin`: trained acting through the action
   /// shield, which ModelPolicy::load then switches on.
   ShieldConfig shield;

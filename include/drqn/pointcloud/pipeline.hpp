@@ -3,6 +3,7 @@
 #pragma once
 
 #include "drqn/pointcloud/outlier_removal.hpp"
+#include "drqn/pointcloud/radius_count.hpp"
 #include "drqn/pointcloud/types.hpp"
 #include "drqn/pointcloud/voxel_grid.hpp"
 
@@ -20,10 +21,16 @@ struct PipelineConfig {
   float max_height_m = 1.35f;  ///< points higher than this (robot height) are dropped
   bool reference_pcl = false;  ///< run PCL's own filters instead of the project's
   int threads = 1;             ///< threads for the outlier removal's neighbour search
+  /// 0: off. Else a voxel the outlier removal drops is kept when at least this many other
+  /// voxels lie nearer than rescue_radius_m (pcl::RadiusOutlierRemoval's rule): thin rows of
+  /// voxels, a table top's edge seen side-on, survive; isolated speckles do not.
+  int rescue_neighbors = 0;
+  float rescue_radius_m = 0.075f;  ///< (> 0) 1.5 voxel edges: the next voxel of a row
 
   /// Throws Error naming the first field out of its domain.
   void validate() const;
-  /// Reads keys leaf, sor_k, sor_std, max_height, reference_pcl, threads; absent keys keep
+  /// Reads keys leaf, sor_k, sor_std, max_height, reference_pcl, threads, rescue_neighbors,
+  /// rescue_radius; absent keys keep
   /// their defaults; an unknown key throws Error naming it.
   static PipelineConfig fromYaml(const YAML::Node& node);
 };
@@ -55,6 +62,8 @@ class Pipeline {
   PipelineConfig config_;
   VoxelGrid voxel_;
   StatisticalOutlierRemoval sor_;
+  RadiusCounter counter_;
+  std::vector<char> keep_;
   Cloud voxelized_, inliers_;
   PipelineTiming timing_;
 };
