@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   std::string model_path, policy_name = "model", config_path, json_path, traj_dir, dwa_config_path,
       failures_path;
   std::vector<std::string> scenarios;
-  int episodes = 200, threads = 2, level = -1, max_successes = 5;
+  int episodes = 200, threads = 2, level = -1, max_successes = 5, rescue = 0;
   std::uint64_t seed = 0;
   bool no_noise = false, quiet = false, shield = false, no_shield = false, waypoints = false, no_waypoints = false;
   nav::ShieldConfig shield_config;
@@ -77,6 +77,10 @@ int main(int argc, char** argv) {
                  "or a file holding one); default: DESIGN.md's values, with the model's costmap "
                  "sensing (2D slice) from its metadata");
   app.add_option("--threads", threads, "worker threads")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--rescue", rescue,
+                 "outlier filter: keep a voxel it drops when N voxels lie within 0.075 m (docs/pointcloud.md, "
+                 "the radius rescue; 0 off); default: the model's metadata, or --config's pipeline")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--json", json_path, "write the metrics as JSON here");
   app.add_option("--failures", failures_path,
                  "write one CSV row per failed episode: outcome, the obstacle hit, its part, what the "
@@ -152,6 +156,7 @@ int main(int argc, char** argv) {
       base = sim::EnvConfig::fromYaml(env_node, fs::path(config_path).parent_path().string());
     }
     if (no_noise) base.noise.enabled = false;
+    const bool rescue_given = app.count("--rescue") > 0;
     std::unique_ptr<nav::Policy> policy;
     if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
     if (!dwa_config_path.empty() && policy_name != "dwa" && !(recovery_config.enabled && recovery_policy == "dwa"))
@@ -182,6 +187,7 @@ int main(int argc, char** argv) {
       }
       policy = std::move(model);
     }
+    if (rescue_given) base.pipeline.rescue_neighbors = rescue;
     const auto* model_policy = dynamic_cast<const nav::ModelPolicy*>(policy.get());
     if (waypoints && no_waypoints) throw nav::Error("--waypoints and --no-waypoints exclude each other");
     if (model_policy && model_policy->info().waypoints.enabled && !no_waypoints) {
@@ -358,7 +364,11 @@ int main(int argc, char** argv) {
                     " (passage tracker: path within %g m of an obstacle in the next %g m, lookahead %g m, %g m/s)",
                     tracker_config.clearance_m, tracker_config.horizon_m, tracker_config.lookahead_m,
                     tracker_config.speed_mps);
-    std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text
+    char rescue_text[96] = "";
+    if (base.pipeline.rescue_neighbors > 0)
+      std::snprintf(rescue_text, sizeof rescue_text, " (outlier rescue: %d voxels within %g m)",
+                    base.pipeline.rescue_neighbors, static_cast<double>(base.pipeline.rescue_radius_m));
+    std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text << rescue_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);

@@ -45,6 +45,30 @@ TEST(DrqnFilter, ReferencePclWritesTheSameCloud) {
   }
 }
 
+// --rescue-neighbors gives the library's pipeline with the rescue, which keeps more points
+// (3 128 against 2 920 on this frame, docs/pointcloud.md).
+TEST(DrqnFilter, RescueWritesTheLibrarysCloud) {
+  const auto d = freshDir("rescue");
+  const std::string a = (d / "a.pcd").string(), b = (d / "b.pcd").string();
+  ASSERT_EQ(run(kExe + " --camera-frame --sor-k 10 " + kSample + " " + a).exit_code, 0);
+  ASSERT_EQ(run(kExe + " --camera-frame --sor-k 10 --rescue-neighbors 2 " + kSample + " " + b).exit_code, 0);
+  drqn::pointcloud::PipelineConfig cfg;
+  cfg.sor_k = 10;
+  cfg.rescue_neighbors = 2;
+  drqn::pointcloud::Cloud in = drqn::pointcloud::loadPcd(kSample), expected;
+  drqn::pointcloud::transformCloud(in, drqn::pointcloud::CameraMount{}.cameraToRobot(), in);
+  drqn::pointcloud::Pipeline(cfg).run(in, expected);
+  const auto plain = drqn::pointcloud::loadPcd(a), rescued = drqn::pointcloud::loadPcd(b);
+  ASSERT_EQ(rescued.size(), expected.size());
+  EXPECT_EQ(plain.size(), 2920u);
+  EXPECT_EQ(rescued.size(), 3128u);
+  for (std::size_t i = 0; i < rescued.size(); ++i) {
+    ASSERT_EQ(rescued[i].x, expected[i].x);
+    ASSERT_EQ(rescued[i].y, expected[i].y);
+    ASSERT_EQ(rescued[i].z, expected[i].z);
+  }
+}
+
 TEST(DrqnFilter, TimingLineFormat) {
   const auto d = freshDir("timing");
   const auto r = run(kExe + " --timing --repeat 3 " + kSample + " " + (d / "o.pcd").string());
@@ -79,6 +103,8 @@ TEST(DrqnFilter, BadInputIsAOneLineErrorAndWritesNothing) {
   expectFailureWithoutOutput("--leaf 0 " + kSample, "leaf");
   expectFailureWithoutOutput("--leaf -0.05 " + kSample, "leaf");
   expectFailureWithoutOutput("--sor-k 0 " + kSample, "sor_k");
+  expectFailureWithoutOutput("--rescue-neighbors -1 " + kSample, "rescue_neighbors");
+  expectFailureWithoutOutput("--rescue-radius 0 --rescue-neighbors 2 " + kSample, "rescue_radius");
   const auto d = freshDir("corrupt");
   const std::string corrupt = (d / "corrupt.pcd").string();
   std::ofstream(corrupt) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
