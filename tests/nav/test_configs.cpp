@@ -162,6 +162,25 @@ TEST(Configs, SixthFineTuningTrainsTheSecondInsideTheMainJobsController) {
   EXPECT_EQ(fs::path(ft6.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
 }
 
+// The one-command run (cpu-2h.yaml): cpu.yaml inside the main job's controller, mixing the
+// families after the curriculum, within the 2-hour budget.
+TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
+  const TrainConfig cpu = load("cpu.yaml"), two = load("cpu-2h.yaml");
+  EXPECT_EQ(differences(cpu, two),
+            (std::set<std::string>{"seed", "agent.epsilon_end", "train.total_env_steps", "train.updates_per_step",
+                                   "train.max_wall_s", "train.office_share", "train.coffee_share",
+                                   "train.mix_after_curriculum", "train.eval_families", "waypoints.enabled",
+                                   "tracker.enabled"}));
+  EXPECT_TRUE(two.waypoints.enabled);
+  EXPECT_TRUE(two.tracker.enabled);
+  EXPECT_TRUE(two.train.mix_after_curriculum);
+  EXPECT_TRUE(two.train.init_model.empty());
+  EXPECT_EQ(two.curriculum.start_level, 0);
+  EXPECT_LE(two.train.max_wall_s, 7200.0);
+  EXPECT_DOUBLE_EQ(two.train.office_share, 0.45);
+  EXPECT_DOUBLE_EQ(two.train.coffee_share, 0.3);
+}
+
 // The scenario files under data/scenarios/ (examples and the held-out layouts) load and validate.
 TEST(Configs, EveryShippedScenarioLoads) {
   const fs::path dir = fs::path(DRQN_SOURCE_DIR) / "data" / "scenarios";
