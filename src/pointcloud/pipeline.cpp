@@ -109,6 +109,7 @@ void Pipeline::run(const Cloud& in, Cloud& out) {
   timing_.voxel_ms = msSince(t0);
   const auto t1 = Clock::now();
   if (config_.rescue_neighbors > 0) {
+    bool rebuild = true;
     if (config_.reference_pcl) {
       reference::statisticalOutlierRemovalKeep(voxelized_, config_.sor_k, config_.sor_std, keep_);
       reference::radiusOutlierRemovalKeep(voxelized_, config_.rescue_radius_m, config_.rescue_neighbors, keep_);
@@ -118,16 +119,19 @@ void Pipeline::run(const Cloud& in, Cloud& out) {
       if (mean.size() != voxelized_.size()) throw Error("pipeline: the voxel grid returned non-finite points");
       keep_.resize(mean.size());
       for (std::size_t i = 0; i < mean.size(); ++i) keep_[i] = !(mean[i] > sor_.threshold());
-      radiusRescue(voxelized_, config_.rescue_radius_m, config_.rescue_neighbors, counter_, keep_);
+      // Nothing rescued: the SOR's output already is the answer.
+      rebuild = radiusRescue(voxelized_, config_.rescue_radius_m, config_.rescue_neighbors, counter_, keep_) > 0;
     }
-    inliers_.clear();
-    inliers_.header = voxelized_.header;
-    for (std::size_t i = 0; i < voxelized_.size(); ++i) {
-      if (keep_[i]) inliers_.push_back(voxelized_[i]);
+    if (rebuild) {
+      inliers_.clear();
+      inliers_.header = voxelized_.header;
+      for (std::size_t i = 0; i < voxelized_.size(); ++i) {
+        if (keep_[i]) inliers_.push_back(voxelized_[i]);
+      }
+      inliers_.width = static_cast<std::uint32_t>(inliers_.size());
+      inliers_.height = 1;
+      inliers_.is_dense = true;
     }
-    inliers_.width = static_cast<std::uint32_t>(inliers_.size());
-    inliers_.height = 1;
-    inliers_.is_dense = true;
   } else if (config_.reference_pcl) {
     reference::statisticalOutlierRemoval(voxelized_, config_.sor_k, config_.sor_std, inliers_);
   } else {

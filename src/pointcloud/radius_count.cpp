@@ -54,15 +54,17 @@ int RadiusCounter::count(std::size_t i, int cap) const {
   return found;
 }
 
-void radiusRescue(const Cloud& cloud, float radius_m, int min_neighbors, RadiusCounter& counter,
-                  std::vector<char>& keep) {
+std::size_t radiusRescue(const Cloud& cloud, float radius_m, int min_neighbors, RadiusCounter& counter,
+                         std::vector<char>& keep) {
   if (keep.size() != cloud.size()) throw Error("radius rescue: keep mask size differs from the cloud's");
   if (min_neighbors < 1) throw Error("radius rescue: min_neighbors must be >= 1, got " + std::to_string(min_neighbors));
-  if (std::all_of(keep.begin(), keep.end(), [](char k) { return k != 0; })) return;
+  if (std::all_of(keep.begin(), keep.end(), [](char k) { return k != 0; })) return 0;
   counter.build(cloud, radius_m);
+  std::size_t rescued = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!keep[i] && counter.count(i, min_neighbors) >= min_neighbors) keep[i] = 1;
+    if (!keep[i] && counter.count(i, min_neighbors) >= min_neighbors) keep[i] = 1, ++rescued;
   }
+  return rescued;
 }
 
 }  // namespace drqn::pointcloud

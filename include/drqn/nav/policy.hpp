@@ -84,7 +84,7 @@ struct ModelInfo {
   /// `pipeline.rescue_neighbors`, `pipeline.rescue_radius`: the radius rescue of the outlier
   /// filter (docs/pointcloud.md), written only when on; absent: off.
   int rescue_neighbors = 0;
-  double rescue_radius_m = 0.075;
+  double rescue_radius_m = pointcloud::PipelineConfig{}.rescue_radius_m;
   /// `shield=1` with `shield.horizon`, `shield.margin`: trained acting through the action
   /// shield, which ModelPolicy::load then switches on.
   ShieldConfig shield;

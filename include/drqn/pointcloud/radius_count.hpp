@@ -32,8 +32,9 @@ class RadiusCounter {
 
 /// The inlier rule of pcl::RadiusOutlierRemoval on a cloud of finite points: marks
 /// keep[i] = 1 where point i has at least `min_neighbors` other points within radius_m. Only
-/// the points with keep[i] == 0 on entry are tested (points already kept stay kept).
-void radiusRescue(const Cloud& cloud, float radius_m, int min_neighbors, RadiusCounter& counter,
+/// the points with keep[i] == 0 on entry are tested (points already kept stay kept). Returns
+/// the number of points it marked.
+std::size_t radiusRescue(const Cloud& cloud, float radius_m, int min_neighbors, RadiusCounter& counter,
                   std::vector<char>& keep);
 
 }  // namespace drqn::pointcloud
