@@ -3,6 +3,7 @@
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
 #include "drqn/nav/policy.hpp"
+#include "drqn/nav/scan.hpp"
 #include "drqn/nav/waypoint.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/version.hpp"
@@ -139,6 +140,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--recovery-steps", recovery_config.fallback_steps, "recovery: steps the fallback drives once stuck")
       ->capture_default_str();
+  nav::ScanConfig scan_config;
+  app.add_flag("--scan", scan_config.enabled,
+               "turn in place once round at the start, then to the goal, before the policy drives (docs/scan.md)");
+  app.add_option("--scan-turn", scan_config.turn_deg, "scan: rotation before the turn to the goal, degrees")
+      ->capture_default_str();
   app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
   app.add_flag("--quiet", quiet, "no progress line");
   try {
@@ -243,6 +249,8 @@ int main(int argc, char** argv) {
       steered->setTracker(tracker_config);
       policy = std::move(steered);
     }
+    if (!scan_config.enabled && app.count("--scan-turn") > 0) throw nav::Error("--scan-turn needs --scan");
+    if (scan_config.enabled) policy = std::make_unique<nav::ScanPolicy>(std::move(policy), scan_config, base.robot.period_s);
 
     std::vector<Target> targets;
     for (const auto& s : scenarios) {
@@ -268,7 +276,7 @@ int main(int argc, char** argv) {
     if (!traj_dir.empty()) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
-    std::vector<std::string> collision_lines, fallback_lines;
+    std::vector<std::string> collision_lines, fallback_lines, scan_lines;
     std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
@@ -301,7 +309,7 @@ int main(int argc, char** argv) {
           failures_csv += ",,,,";
         }
         const int last = r.fallback.empty() ? 0 : r.fallback.back();
-        failures_csv += std::string(",") + (last == 2 ? "tracker" : last == 1 ? "fallback" : "policy") + "," +
+        failures_csv += std::string(",") + (last == 3 ? "scan" : last == 2 ? "tracker" : last == 1 ? "fallback" : "policy") + "," +
                         std::to_string(r.fallbackSteps() - r.trackerSteps()) + "," + std::to_string(r.trackerSteps()) +
                         "\n";
       }
@@ -317,6 +325,14 @@ int main(int argc, char** argv) {
           std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(), share(recovery_steps));
         fallback_lines.push_back(line);
       }
+      if (scan_config.enabled) {
+        long steps = 0, scan_steps = 0;
+        for (const auto& r : results) steps += r.steps, scan_steps += r.scanSteps();
+        char line[96];
+        std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(),
+                      steps > 0 ? 100.0 * static_cast<double>(scan_steps) / static_cast<double>(steps) : 0.0);
+        scan_lines.push_back(line);
+      }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
       if (!traj_dir.empty()) {
@@ -326,7 +342,10 @@ int main(int argc, char** argv) {
           drawn += r.success;
           sim::TopViewOptions view;
           view.trajectory = r.trajectory;
-          if (r.fallbackSteps() > 0) view.highlight_steps = r.fallback;
+          if (r.fallbackSteps() > 0) {
+            view.highlight_steps = r.fallback;
+            for (auto& f : view.highlight_steps) f = f == 1 || f == 2;  // not the scan's turns
+          }
           view.camera = t.env.camera;
           for (int k = 0; k < static_cast<int>(r.trajectory.size()); k += 10) view.frustum_steps.push_back(k);
           const char* outcome = r.success ? "success" : r.collision ? "collision" : "timeout";
@@ -368,7 +387,11 @@ int main(int argc, char** argv) {
     if (base.pipeline.rescue_neighbors > 0)
       std::snprintf(rescue_text, sizeof rescue_text, " (outlier rescue: %d voxels within %g m)",
                     base.pipeline.rescue_neighbors, static_cast<double>(base.pipeline.rescue_radius_m));
+    char scan_text[96] = "";
+    if (scan_config.enabled)
+      std::snprintf(scan_text, sizeof scan_text, " (start scan: %g deg, then to the goal)", scan_config.turn_deg);
     std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text << rescue_text
+              << scan_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
               << nav::metricsTable(all);
@@ -376,6 +399,11 @@ int main(int argc, char** argv) {
       std::cout << "steps driven by " << (tracker_config.enabled ? "the passage tracker / " : "")
                 << "the recovery fallback:";
       for (std::size_t i = 0; i < fallback_lines.size(); ++i) std::cout << (i ? ", " : " ") << fallback_lines[i];
+      std::cout << "\n";
+    }
+    if (!scan_lines.empty()) {
+      std::cout << "steps of the start scan:";
+      for (std::size_t i = 0; i < scan_lines.size(); ++i) std::cout << (i ? ", " : " ") << scan_lines[i];
       std::cout << "\n";
     }
     if (!collision_lines.empty()) {

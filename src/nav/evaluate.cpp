@@ -12,7 +12,13 @@ namespace drqn::nav {
 
 int EpisodeResult::fallbackSteps() const {
   int n = 0;
-  for (std::uint8_t f : fallback) n += f != 0;
+  for (std::uint8_t f : fallback) n += f == 1 || f == 2;
+  return n;
+}
+
+int EpisodeResult::scanSteps() const {
+  int n = 0;
+  for (std::uint8_t f : fallback) n += f == 3;
   return n;
 }
 
@@ -63,7 +69,7 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
     const int a = policy.act(obs);
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);
-    r.fallback.push_back(policy.trackerActed() ? 2 : policy.fallbackActed() ? 1 : 0);
+    r.fallback.push_back(policy.scanActed() ? 3 : policy.trackerActed() ? 2 : policy.fallbackActed() ? 1 : 0);
     r.trajectory.push_back(s.info.pose);
     r.episode_return += s.reward;
     r.sum_abs_dw += std::fabs(s.info.velocity.w_radps - last_w);

@@ -38,6 +38,9 @@ class Policy {
   /// Whether the last act() returned the passage tracker's action (WaypointPolicy with a
   /// TrackerConfig); false for a plain policy. Implies fallbackActed().
   virtual bool trackerActed() const { return false; }
+  /// Whether the last act() was a turn of the start scan (ScanPolicy, scan.hpp); false for a
+  /// plain policy. Excludes fallbackActed() and trackerActed().
+  virtual bool scanActed() const { return false; }
 };
 
 /// Turns toward the goal and drives: ω is the goal bearing per second rounded to the nearest

@@ -1,0 +1,79 @@
+/// @file scan.hpp  A look around before the first move: after a reset the robot turns in place
+/// once round, toward the goal's side, and on until it faces the goal, so that the costmap holds
+/// what lies 0.8-4 m around the start before the policy drives (docs/scan.md).
+#pragma once
+
+#include "drqn/nav/policy.hpp"
+
+#include <memory>
+#include <string>
+
+namespace YAML {
+class Node;
+}
+
+namespace drqn::nav {
+
+/// Parameters of the start scan (YAML keys in brackets). Off by default.
+struct ScanConfig {
+  bool enabled = false;    ///< [enabled]
+  double turn_deg = 360.0;  ///< [turn] rotation before the turn toward the goal, degrees in [0, 720]
+  /// Throws Error naming the field out of its domain.
+  void validate() const;
+  /// Reads the keys above (absent keys keep their defaults); unknown keys and bad values throw
+  /// Error naming the key. Validates.
+  static ScanConfig fromYaml(const YAML::Node& node);
+};
+
+/// The scan's schedule on its own (for controllers that hold their policies themselves, like
+/// drqn::Navigator). At the first step after reset() it fixes the direction (left for a goal
+/// bearing b ≥ 0, else right) and the length, n = round((turn + |b|) / (0.9 rad/s · period)) steps
+/// of turning in place at 0.9 rad/s (actions 6 and 0), which leaves the robot facing the goal.
+class StartScan {
+ public:
+  /// Throws Error for a bad config or period.
+  StartScan(const ScanConfig& config, double period_s);
+  void reset();
+  /// The scan's action for this step (goal bearing in the robot frame, rad), or -1 once the scan
+  /// is over (and always when the config is off).
+  int step(double goal_bearing_rad);
+  /// Whether the last step() returned a scan action.
+  bool scanning() const { return scanning_; }
+  /// The scan's length in steps, fixed by the first step() after reset() (0 before it).
+  int steps() const { return steps_; }
+  const ScanConfig& config() const { return config_; }
+
+ private:
+  ScanConfig config_;
+  double period_s_ = 0.2;
+  bool started_ = false, scanning_ = false;
+  int steps_ = 0, done_ = 0, action_ = 6;
+};
+
+/// Turns in place by a StartScan after every reset(), then acts with `inner`. The inner policy
+/// does not see the scan's observations: it starts on the first one after the scan, with the
+/// costmap's memory holding what the scan saw (a recurrent network's frame history and a
+/// waypoint planner's episode map start there; a recovery monitor does not count the scan as a
+/// stall). Deterministic.
+class ScanPolicy : public Policy {
+ public:
+  /// Throws Error for a bad config or period, or a null inner policy.
+  ScanPolicy(std::unique_ptr<Policy> inner, const ScanConfig& config, double period_s);
+  ScanPolicy(const ScanPolicy& other);
+
+  void reset() override;
+  int act(const sim::Observation& observation) override;
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<ScanPolicy>(*this); }
+  std::string name() const override { return inner_->name() + "+scan"; }
+  bool fallbackActed() const override { return !scan_.scanning() && inner_->fallbackActed(); }
+  bool trackerActed() const override { return !scan_.scanning() && inner_->trackerActed(); }
+  bool scanActed() const override { return scan_.scanning(); }
+  const Policy& inner() const { return *inner_; }
+  const StartScan& scan() const { return scan_; }
+
+ private:
+  std::unique_ptr<Policy> inner_;
+  StartScan scan_;
+};
+
+}  // namespace drqn::nav

@@ -1,0 +1,90 @@
+#include "drqn/nav/scan.hpp"
+
+#include "drqn/sim/robot.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace drqn::nav {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kScanRate = 0.9;  // rad/s, the action table's fastest turn
+}  // namespace
+
+void ScanConfig::validate() const {
+  if (!std::isfinite(turn_deg) || turn_deg < 0 || turn_deg > 720) {
+    std::ostringstream os;
+    os << "scan config: turn = " << turn_deg << " must be in [0, 720] degrees";
+    throw Error(os.str());
+  }
+}
+
+ScanConfig ScanConfig::fromYaml(const YAML::Node& node) {
+  ScanConfig c;
+  if (!node || node.IsNull()) return c;
+  if (!node.IsMap()) throw Error("scan config: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    try {
+      if (key == "enabled") {
+        c.enabled = kv.second.as<bool>();
+      } else if (key == "turn") {
+        c.turn_deg = kv.second.as<double>();
+      } else {
+        throw Error("scan config: unknown key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) + ")");
+      }
+    } catch (const YAML::Exception&) {
+      throw Error("scan config: key '" + key + "' has a bad value (line " + std::to_string(kv.second.Mark().line + 1) +
+                  ")");
+    }
+  }
+  c.validate();
+  return c;
+}
+
+StartScan::StartScan(const ScanConfig& config, double period_s) : config_(config), period_s_(period_s) {
+  config_.validate();
+  if (!std::isfinite(period_s) || period_s <= 0) throw Error("scan: period must be > 0 s");
+}
+
+void StartScan::reset() {
+  started_ = scanning_ = false;
+  steps_ = done_ = 0;
+}
+
+int StartScan::step(double goal_bearing_rad) {
+  if (!started_) {
+    started_ = true;
+    if (config_.enabled) {
+      const double b = std::isfinite(goal_bearing_rad) ? goal_bearing_rad : 0.0;
+      action_ = sim::actionIndex(0.0, b >= 0 ? kScanRate : -kScanRate);
+      steps_ = static_cast<int>(std::lround((config_.turn_deg * kPi / 180.0 + std::fabs(b)) / (kScanRate * period_s_)));
+    }
+  }
+  scanning_ = done_ < steps_;
+  if (!scanning_) return -1;
+  ++done_;
+  return action_;
+}
+
+ScanPolicy::ScanPolicy(std::unique_ptr<Policy> inner, const ScanConfig& config, double period_s)
+    : inner_(std::move(inner)), scan_(config, period_s) {
+  if (!inner_) throw Error("scan policy: no inner policy");
+}
+
+ScanPolicy::ScanPolicy(const ScanPolicy& other) : inner_(other.inner_->clone()), scan_(other.scan_) {}
+
+void ScanPolicy::reset() {
+  scan_.reset();
+  inner_->reset();
+}
+
+int ScanPolicy::act(const sim::Observation& observation) {
+  const int a = scan_.step(observation.state[1]);
+  return a >= 0 ? a : inner_->act(observation);
+}
+
+}  // namespace drqn::nav
