@@ -185,6 +185,7 @@ void NavigatorConfig::validate() const {
   try {
     recovery.validate();
     tracker.validate();
+    scan.validate();
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
@@ -219,7 +220,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "recovery", "tracker"});
+                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "recovery", "tracker", "scan"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -327,6 +328,13 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
       throw NavigatorError(std::string("navigator config: ") + e.what());
     }
   }
+  if (const YAML::Node sc = n["scan"]) {
+    try {
+      c.scan = nav::ScanConfig::fromYaml(sc);
+    } catch (const nav::Error& e) {
+      throw NavigatorError(std::string("navigator config: ") + e.what());
+    }
+  }
   if (const YAML::Node l = n["limits"]) {
     checkKeys(l, "limits", {"stale_odometry", "stale_cloud", "max_frame_gap", "max_pose_jump", "max_yaw_jump_deg"});
     if (l["stale_odometry"]) c.stale_odometry_s = readFinite(l["stale_odometry"], "limits.stale_odometry");
@@ -412,6 +420,8 @@ std::string NavigatorConfig::toYaml() const {
     << "  enabled: " << (tracker.enabled ? "true" : "false") << "\n  clearance: " << num(tracker.clearance_m)
     << "\n  horizon: " << num(tracker.horizon_m) << "\n  lookahead: " << num(tracker.lookahead_m)
     << "\n  turn: " << num(tracker.turn_deg) << "\n  speed: " << num(tracker.speed_mps) << "\n"
+    << "scan:\n"
+    << "  enabled: " << (scan.enabled ? "true" : "false") << "\n  turn: " << num(scan.turn_deg) << "\n"
     << "limits:\n"
     << "  stale_odometry: " << num(stale_odometry_s) << "\n  stale_cloud: " << num(stale_cloud_s)
     << "\n  max_frame_gap: " << num(max_frame_gap_s) << "\n  max_pose_jump: " << num(max_pose_jump_m)
@@ -449,9 +459,14 @@ struct Navigator::Impl {
   // Recovery: the straight-to-goal controller while the goal distance stalls.
   std::optional<nav::StallMonitor> stall;
   std::unique_ptr<nav::Policy> fallback;
+  // The start scan after each reset (off unless configured).
+  nav::StartScan scan;
 
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
-      : cfg(c), policy(std::move(p)), perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {
+      : cfg(c),
+        policy(std::move(p)),
+        perception(c.camera(), c.pipeline, c.costmap, c.frame_stack),
+        scan(c.scan, c.period_s) {
     const bool steer = c.waypoints == NavigatorConfig::Waypoints::On ||
                        (c.waypoints == NavigatorConfig::Waypoints::Model && policy.info().waypoints.enabled);
     if (steer) {
@@ -478,6 +493,7 @@ struct Navigator::Impl {
       stall->reset();
       fallback->reset();
     }
+    scan.reset();
     has_last = false;
     last_command = {};
     aligning = true;
@@ -613,6 +629,20 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
                                   : sim::Velocity{m.last_command.v, m.last_command.omega};
     sim::Observation obs = m.perception.observation(pose, goal.x, goal.y, vel);
     const auto tp = Clock::now();
+    // The start scan, as nav::ScanPolicy: the policy, the planner and the recovery start after it.
+    if (const int scan_action = m.scan.step(obs.state[1]); scan_action >= 0) {
+      d.action = scan_action;
+      d.scanning = true;
+      const sim::Velocity cmd = sim::actionVelocity(scan_action);
+      r.command = {cmd.v_mps, cmd.w_radps};
+      m.last_command = r.command;
+      d.status = NavStatus::Ok;
+      d.message = note + (note.empty() ? "" : "; ") + "start scan: turning in place (" + std::to_string(m.scan.doneSteps()) +
+                  " of " + std::to_string(m.scan.steps()) + " steps)";
+      d.ms_policy = msSince(tp);
+      d.ms_total = msSince(t0);
+      return r;
+    }
     if (m.steering) {
       if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.steering->reset();  // a new goal
       m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;

@@ -1,5 +1,6 @@
 #include "drqn/nav/scan.hpp"
 
+#include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
 #include <yaml-cpp/yaml.h>

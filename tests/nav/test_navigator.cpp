@@ -52,8 +52,11 @@ struct Episode {
 Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
                    bool* steered = nullptr, bool force_steering = false,
                    const nav::RecoveryConfig* recovery = nullptr, int* recoveries = nullptr,
-                   const nav::TrackerConfig* tracker = nullptr, int* tracked_steps = nullptr) {
+                   const nav::TrackerConfig* tracker = nullptr, int* tracked_steps = nullptr,
+                   const nav::ScanConfig* scan = nullptr) {
   sim::Env env(cfg);
+  std::optional<nav::StartScan> start_scan;
+  if (scan) start_scan.emplace(*scan, cfg.robot.period_s);
   nav::ModelPolicy model_policy = nav::ModelPolicy::load(model);
   std::optional<nav::WaypointSteering> steering;
   if (model_policy.info().waypoints.enabled || force_steering)
@@ -69,6 +72,12 @@ Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uin
   sim::Observation obs = env.reset(seed);
   Episode e;
   for (int k = 0; k < max_steps; ++k) {
+    // As nav::ScanPolicy: the start scan turns first, nothing else sees its observations.
+    if (const int s = start_scan ? start_scan->step(obs.state[1]) : -1; s >= 0) {
+      e.actions.push_back(s);
+      obs = env.step(s).observation;
+      continue;
+    }
     if (steering) {
       const float goal_bearing = obs.state[1];
       steering->steer(obs, env.pose().yaw_rad);
@@ -105,9 +114,12 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
                          NavStatus* last_status = nullptr,
                          NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model,
                          const nav::RecoveryConfig* recovery = nullptr, int* recovering_steps = nullptr,
-                         const nav::TrackerConfig* tracker = nullptr, int* tracking_steps = nullptr) {
+                         const nav::TrackerConfig* tracker = nullptr, int* tracking_steps = nullptr,
+                         const nav::ScanConfig* scan = nullptr, int* scanning_steps = nullptr) {
   sim::Env env(cfg);
   NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  if (scan) nc.scan = *scan;
+  if (scanning_steps) *scanning_steps = 0;
   nc.waypoints = waypoints;
   if (recovery) nc.recovery = *recovery;
   if (tracker) nc.tracker = *tracker;
@@ -124,7 +136,8 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
     EXPECT_EQ(r.diag.costmap.size(), expected.size());
     EXPECT_EQ(cv::countNonZero(r.diag.costmap != expected), 0) << "costmap differs at step " << k;
     if (r.diag.status != NavStatus::Ok || env.episodeOver() || k == max_steps) break;
-    EXPECT_EQ(r.diag.q_values.size(), 28u);
+    EXPECT_EQ(r.diag.q_values.size(), r.diag.scanning ? 0u : 28u);
+    if (scanning_steps && r.diag.scanning) ++*scanning_steps;
     EXPECT_EQ(sim::actionVelocity(r.diag.action).v_mps, r.command.v);
     EXPECT_EQ(sim::actionVelocity(r.diag.action).w_radps, r.command.omega);
     e.actions.push_back(r.diag.action);
@@ -253,6 +266,47 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithThePassageTracker) {
   }
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{tracker: {speed: 0.5}}")), NavigatorError);
   EXPECT_TRUE(NavigatorConfig::fromYaml(YAML::Load("{waypoints: on, tracker: {enabled: true, horizon: 1.5}}")).tracker.enabled);
+}
+
+// With the start scan (and the planner, the tracker and recovery), the Navigator turns on the
+// same first steps as nav::ScanPolicy and then drives as the closed loop does.
+TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
+  const std::string model = tinyModel("drqn_scan", rl::drqnConfig(), 23);
+  sim::EnvConfig cfg = randomFamily(0);
+  cfg.scenario.family = sim::Family::Office;
+  nav::RecoveryConfig rc;
+  rc.enabled = true;
+  nav::TrackerConfig tc;
+  tc.enabled = true;
+  nav::ScanConfig sc;
+  sc.enabled = true;
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Episode ref = closedLoop(cfg, model, seed, 90, nullptr, true, &rc, nullptr, &tc, nullptr, &sc);
+    int scanning = 0;
+    const Episode got = throughNavigator(cfg, model, seed, 90, nullptr, NavigatorConfig::Waypoints::On, &rc, nullptr,
+                                         &tc, nullptr, &sc, &scanning);
+    ASSERT_GT(ref.actions.size(), 40u);
+    EXPECT_EQ(got.actions, ref.actions);
+    sim::Env env(cfg);
+    const float bearing = env.reset(seed).state[1];
+    nav::StartScan expected(sc, cfg.robot.period_s);
+    expected.step(bearing);
+    EXPECT_EQ(scanning, expected.steps());
+    EXPECT_GE(scanning, 35);
+    const int turn = bearing >= 0 ? 6 : 0;
+    for (int k = 0; k < scanning; ++k) EXPECT_EQ(got.actions[static_cast<std::size_t>(k)], turn) << "step " << k;
+    EXPECT_NE(got.actions, closedLoop(cfg, model, seed, 90, nullptr, true, &rc, nullptr, &tc).actions);
+  }
+  // The keys, their errors and the YAML round trip.
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{scan: {turn: -5}}")), NavigatorError);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{scan: {turns: 5}}")), NavigatorError);
+  NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load("{scan: {enabled: true, turn: 270}}"));
+  EXPECT_TRUE(nc.scan.enabled);
+  EXPECT_DOUBLE_EQ(nc.scan.turn_deg, 270.0);
+  const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
+  EXPECT_TRUE(back.scan.enabled);
+  EXPECT_DOUBLE_EQ(back.scan.turn_deg, 270.0);
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

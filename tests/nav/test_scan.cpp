@@ -1,6 +1,7 @@
 // The start scan: its schedule (steps, direction), the wrapper's hand-over to the inner policy,
 // and the closed loop in an empty arena (the robot turns on the spot and ends facing the goal).
 #include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/policy.hpp"
 #include "drqn/nav/scan.hpp"
 #include "drqn/sim/robot.hpp"
 

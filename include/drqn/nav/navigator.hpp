@@ -5,6 +5,7 @@
 
 #include "drqn/costmap/types.hpp"
 #include "drqn/nav/recovery.hpp"
+#include "drqn/nav/scan.hpp"
 #include "drqn/nav/waypoint.hpp"
 #include "drqn/pointcloud/camera.hpp"
 #include "drqn/pointcloud/pipeline.hpp"
@@ -74,6 +75,7 @@ struct CameraIntrinsics {
 ///   waypoints: model                     # or `on` / `off`: steering by the waypoint planner
 ///   recovery: {enabled: false, window: 25, progress: 0.3, steps: 15}
 ///   tracker:  {enabled: false, clearance: 0.5, horizon: 2, lookahead: 0.3, turn: 20, speed: 0.6}
+///   scan:     {enabled: false, turn: 360}  # after reset(): turn in place once round, then to the goal
 ///   limits:   {stale_odometry: 0.5, stale_cloud: 0.5, max_frame_gap: 1.0,
 ///              max_pose_jump: 0.3, max_yaw_jump_deg: 30}
 /// fx/fy (with optional cx/cy, default the image centre) and hfov_deg/vfov_deg are
@@ -126,6 +128,10 @@ struct NavigatorConfig {
   /// instead of the model (the recovery controller, when it drives, comes first). Needs the
   /// waypoint steering. Off by default.
   nav::TrackerConfig tracker;
+  /// [scan] {enabled, turn} (docs/scan.md): after reset() the robot turns in place through `turn`
+  /// degrees toward the goal's side and on until it faces the goal before the model drives
+  /// (nav::StartScan); the model, the planner and the recovery start after it. Off by default.
+  nav::ScanConfig scan;
 
   /// The depth camera model of the costmap's clearing: size, a field of view enclosing every
   /// pixel's ray, valid range, mount.
@@ -190,6 +196,7 @@ struct NavDiagnostics {
   bool history_restarted = false;     ///< the frame gap exceeded max_frame_gap_s
   bool recovering = false;            ///< the recovery controller chose the action, not the model
   bool tracking = false;              ///< the passage tracker chose the action, not the model
+  bool scanning = false;              ///< the start scan chose the action (the policy did not run)
   double ms_filter = 0, ms_costmap = 0, ms_policy = 0, ms_total = 0;  ///< wall time of this update
 };
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "drqn/nav/recovery.hpp"
+#include "drqn/nav/scan.hpp"
 #include "drqn/nav/shield.hpp"
 #include "drqn/nav/waypoint.hpp"
 #include "drqn/rl/network.hpp"
@@ -217,5 +218,31 @@ class RecoveryPolicy : public Policy {
 
 /// The rl view of the newest map of an observation (borrowed pointers into it).
 rl::Frame newestFrame(const sim::Observation& observation, int map_rows, int map_cols);
+
+/// Turns in place by a StartScan after every reset(), then acts with `inner`. The inner policy
+/// does not see the scan's observations: it starts on the first one after the scan, with the
+/// costmap's memory holding what the scan saw (a recurrent network's frame history and a
+/// waypoint planner's episode map start there; a recovery monitor does not count the scan as a
+/// stall). Deterministic.
+class ScanPolicy : public Policy {
+ public:
+  /// Throws Error for a bad config or period, or a null inner policy.
+  ScanPolicy(std::unique_ptr<Policy> inner, const ScanConfig& config, double period_s);
+  ScanPolicy(const ScanPolicy& other);
+
+  void reset() override;
+  int act(const sim::Observation& observation) override;
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<ScanPolicy>(*this); }
+  std::string name() const override { return inner_->name() + "+scan"; }
+  bool fallbackActed() const override { return !scan_.scanning() && inner_->fallbackActed(); }
+  bool trackerActed() const override { return !scan_.scanning() && inner_->trackerActed(); }
+  bool scanActed() const override { return scan_.scanning(); }
+  const Policy& inner() const { return *inner_; }
+  const StartScan& scan() const { return scan_; }
+
+ private:
+  std::unique_ptr<Policy> inner_;
+  StartScan scan_;
+};
 
 }  // namespace drqn::nav

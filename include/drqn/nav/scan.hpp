@@ -3,9 +3,6 @@
 /// what lies 0.8-4 m around the start before the policy drives (docs/scan.md).
 #pragma once
 
-#include "drqn/nav/policy.hpp"
-
-#include <memory>
 #include <string>
 
 namespace YAML {
@@ -41,6 +38,8 @@ class StartScan {
   bool scanning() const { return scanning_; }
   /// The scan's length in steps, fixed by the first step() after reset() (0 before it).
   int steps() const { return steps_; }
+  /// Scan steps taken since reset().
+  int doneSteps() const { return done_; }
   const ScanConfig& config() const { return config_; }
 
  private:
@@ -48,32 +47,6 @@ class StartScan {
   double period_s_ = 0.2;
   bool started_ = false, scanning_ = false;
   int steps_ = 0, done_ = 0, action_ = 6;
-};
-
-/// Turns in place by a StartScan after every reset(), then acts with `inner`. The inner policy
-/// does not see the scan's observations: it starts on the first one after the scan, with the
-/// costmap's memory holding what the scan saw (a recurrent network's frame history and a
-/// waypoint planner's episode map start there; a recovery monitor does not count the scan as a
-/// stall). Deterministic.
-class ScanPolicy : public Policy {
- public:
-  /// Throws Error for a bad config or period, or a null inner policy.
-  ScanPolicy(std::unique_ptr<Policy> inner, const ScanConfig& config, double period_s);
-  ScanPolicy(const ScanPolicy& other);
-
-  void reset() override;
-  int act(const sim::Observation& observation) override;
-  std::unique_ptr<Policy> clone() const override { return std::make_unique<ScanPolicy>(*this); }
-  std::string name() const override { return inner_->name() + "+scan"; }
-  bool fallbackActed() const override { return !scan_.scanning() && inner_->fallbackActed(); }
-  bool trackerActed() const override { return !scan_.scanning() && inner_->trackerActed(); }
-  bool scanActed() const override { return scan_.scanning(); }
-  const Policy& inner() const { return *inner_; }
-  const StartScan& scan() const { return scan_; }
-
- private:
-  std::unique_ptr<Policy> inner_;
-  StartScan scan_;
 };
 
 }  // namespace drqn::nav
