@@ -107,6 +107,12 @@ int main(int argc, char** argv) {
   app.add_option("--waypoint-inflation", waypoint_config.inflation_m,
                  "waypoints: cells nearer than this to an obstacle are blocked, m")
       ->capture_default_str();
+  app.add_option("--waypoint-clearance", waypoint_config.clearance_m,
+                 "waypoints: width of the band beyond the inflation where a path pays the clearance cost, m")
+      ->capture_default_str();
+  app.add_option("--waypoint-clearance-cost", waypoint_config.clearance_cost,
+                 "waypoints: extra cost per metre at the inflation's edge, falling to 0 across the band")
+      ->capture_default_str();
   app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
                "waypoints: plan on the newest costmap alone instead of the episode's map");
   nav::TrackerConfig tracker_config;
@@ -203,8 +209,8 @@ int main(int argc, char** argv) {
       if (app.count("--waypoint-unknown-cost") == 0) waypoint_config.unknown_cost = trained.unknown_cost;
       if (app.count("--waypoint-inflation") == 0) waypoint_config.inflation_m = trained.inflation_m;
       if (app.count("--waypoint-no-memory") == 0) waypoint_config.memory = trained.memory;
-      waypoint_config.clearance_m = trained.clearance_m;
-      waypoint_config.clearance_cost = trained.clearance_cost;
+      if (app.count("--waypoint-clearance") == 0) waypoint_config.clearance_m = trained.clearance_m;
+      if (app.count("--waypoint-clearance-cost") == 0) waypoint_config.clearance_cost = trained.clearance_cost;
       waypoint_config.blocked_cost = trained.blocked_cost;
       waypoint_config.world_size_m = trained.world_size_m;
       waypoints = true;
