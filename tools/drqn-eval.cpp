@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
     if (!traj_dir.empty()) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
-    std::vector<std::string> collision_lines, fallback_lines, scan_lines;
+    std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines;
     std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
@@ -330,6 +330,27 @@ int main(int argc, char** argv) {
         else
           std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(), share(recovery_steps));
         fallback_lines.push_back(line);
+      }
+      {
+        // Mean commanded forward speed by who drove (policy, recovery fallback, tracker, scan).
+        double sum[4] = {0, 0, 0, 0};
+        long count[4] = {0, 0, 0, 0};
+        for (const auto& r : results) {
+          for (std::size_t k = 0; k < r.actions.size() && k < r.fallback.size(); ++k) {
+            const int who = r.fallback[k] <= 3 ? r.fallback[k] : 0;
+            sum[who] += sim::actionVelocity(r.actions[k]).v_mps;
+            ++count[who];
+          }
+        }
+        std::string line = t.label + ":";
+        const char* names[4] = {"policy", "fallback", "tracker", "scan"};
+        for (int i = 0; i < 4; ++i) {
+          if (count[i] == 0) continue;
+          char part[64];
+          std::snprintf(part, sizeof part, " %s %.2f m/s (%ld steps)", names[i], sum[i] / static_cast<double>(count[i]), count[i]);
+          line += part;
+        }
+        speed_lines.push_back(line);
       }
       if (scan_config.enabled) {
         long steps = 0, scan_steps = 0;
@@ -411,6 +432,10 @@ int main(int argc, char** argv) {
       std::cout << "steps of the start scan:";
       for (std::size_t i = 0; i < scan_lines.size(); ++i) std::cout << (i ? ", " : " ") << scan_lines[i];
       std::cout << "\n";
+    }
+    if (!scan_lines.empty() || !fallback_lines.empty()) {
+      std::cout << "mean forward speed by who drove:\n";
+      for (const auto& l : speed_lines) std::cout << "  " << l << "\n";
     }
     if (!collision_lines.empty()) {
       std::cout << "where the robot hit (the costmap it acted on):\n";
