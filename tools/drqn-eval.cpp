@@ -319,46 +319,42 @@ int main(int argc, char** argv) {
                         std::to_string(r.fallbackSteps() - r.trackerSteps()) + "," + std::to_string(r.trackerSteps()) +
                         "\n";
       }
-      if (recovery_config.enabled || tracker_config.enabled) {
-        long steps = 0, tracker_steps = 0, recovery_steps = 0;
-        for (const auto& r : results)
-          steps += r.steps, tracker_steps += r.trackerSteps(), recovery_steps += r.fallbackSteps() - r.trackerSteps();
-        auto share = [&](long n) { return steps > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(steps) : 0.0; };
-        char line[160];
-        if (tracker_config.enabled)
-          std::snprintf(line, sizeof line, "%s %.1f / %.1f %%", t.label.c_str(), share(tracker_steps), share(recovery_steps));
-        else
-          std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(), share(recovery_steps));
-        fallback_lines.push_back(line);
-      }
-      {
-        // Mean commanded forward speed by who drove (policy, recovery fallback, tracker, scan).
-        double sum[4] = {0, 0, 0, 0};
+      if (recovery_config.enabled || tracker_config.enabled || scan_config.enabled) {
+        // Steps and mean commanded forward speed by who drove (EpisodeResult::fallback's values:
+        // policy, recovery fallback, tracker, scan); the shares of all steps follow from them.
+        double speed[4] = {0, 0, 0, 0};
         long count[4] = {0, 0, 0, 0};
         for (const auto& r : results) {
           for (std::size_t k = 0; k < r.actions.size() && k < r.fallback.size(); ++k) {
             const int who = r.fallback[k] <= 3 ? r.fallback[k] : 0;
-            sum[who] += sim::actionVelocity(r.actions[k]).v_mps;
+            speed[who] += sim::actionVelocity(r.actions[k]).v_mps;
             ++count[who];
           }
         }
-        std::string line = t.label + ":";
+        const long steps = count[0] + count[1] + count[2] + count[3];
+        auto share = [&](long n) { return steps > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(steps) : 0.0; };
+        char line[160];
+        if (tracker_config.enabled) {
+          std::snprintf(line, sizeof line, "%s %.1f / %.1f %%", t.label.c_str(), share(count[2]), share(count[1]));
+          fallback_lines.push_back(line);
+        } else if (recovery_config.enabled) {
+          std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(), share(count[1]));
+          fallback_lines.push_back(line);
+        }
+        if (scan_config.enabled) {
+          std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(), share(count[3]));
+          scan_lines.push_back(line);
+        }
+        std::string speeds = t.label + ":";
         const char* names[4] = {"policy", "fallback", "tracker", "scan"};
         for (int i = 0; i < 4; ++i) {
           if (count[i] == 0) continue;
           char part[64];
-          std::snprintf(part, sizeof part, " %s %.2f m/s (%ld steps)", names[i], sum[i] / static_cast<double>(count[i]), count[i]);
-          line += part;
+          std::snprintf(part, sizeof part, " %s %.2f m/s (%ld steps)", names[i],
+                        speed[i] / static_cast<double>(count[i]), count[i]);
+          speeds += part;
         }
-        speed_lines.push_back(line);
-      }
-      if (scan_config.enabled) {
-        long steps = 0, scan_steps = 0;
-        for (const auto& r : results) steps += r.steps, scan_steps += r.scanSteps();
-        char line[96];
-        std::snprintf(line, sizeof line, "%s %.1f %%", t.label.c_str(),
-                      steps > 0 ? 100.0 * static_cast<double>(scan_steps) / static_cast<double>(steps) : 0.0);
-        scan_lines.push_back(line);
+        speed_lines.push_back(speeds);
       }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
@@ -433,7 +429,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < scan_lines.size(); ++i) std::cout << (i ? ", " : " ") << scan_lines[i];
       std::cout << "\n";
     }
-    if (!scan_lines.empty() || !fallback_lines.empty()) {
+    if (!speed_lines.empty()) {
       std::cout << "mean forward speed by who drove:\n";
       for (const auto& l : speed_lines) std::cout << "  " << l << "\n";
     }

@@ -630,47 +630,42 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     sim::Observation obs = m.perception.observation(pose, goal.x, goal.y, vel);
     const auto tp = Clock::now();
     // The start scan, as nav::ScanPolicy: the policy, the planner and the recovery start after it.
-    if (const int scan_action = m.scan.step(obs.state[1]); scan_action >= 0) {
-      d.action = scan_action;
+    int a = m.scan.step(obs.state[1]);
+    if (a >= 0) {
       d.scanning = true;
-      const sim::Velocity cmd = sim::actionVelocity(scan_action);
-      r.command = {cmd.v_mps, cmd.w_radps};
-      m.last_command = r.command;
-      d.status = NavStatus::Ok;
-      d.message = note + (note.empty() ? "" : "; ") + "start scan: turning in place (" + std::to_string(m.scan.doneSteps()) +
-                  " of " + std::to_string(m.scan.steps()) + " steps)";
+      note += std::string(note.empty() ? "" : "; ") + "start scan: turning in place (" +
+              std::to_string(m.scan.doneSteps()) + " of " + std::to_string(m.scan.steps()) + " steps)";
       d.ms_policy = msSince(tp);
-      d.ms_total = msSince(t0);
-      return r;
-    }
-    if (m.steering) {
-      if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.steering->reset();  // a new goal
-      m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;
-      m.steering->steer(obs, odom.yaw);
-    }
-    int a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
-    const int fallback_action = m.fallback ? m.fallback->act(obs) : -1;  // sees every frame, as the model
-    d.ms_policy = msSince(tp);
-    if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {
-      a = d.goal_bearing_rad > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal
-      note += std::string(note.empty() ? "" : "; ") + "goal " + num6(d.goal_bearing_rad * 180.0 / M_PI) +
-              " deg off the heading: turning in place";
-      if (m.stall) m.stall->reset();  // turning in place is no stall: the window starts after it
     } else {
-      m.aligning = false;
-      if (m.stall && m.stall->step(obs.state[0])) {
-        a = fallback_action;
-        d.recovering = true;
-        note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
-      } else if (m.steering && m.steering->trackerAction() >= 0) {
-        a = m.steering->trackerAction();
-        d.tracking = true;
-        note += std::string(note.empty() ? "" : "; ") + "a narrow passage ahead: the path tracker drives";
+      if (m.steering) {
+        if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.steering->reset();  // a new goal
+        m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;
+        m.steering->steer(obs, odom.yaw);
       }
+      a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
+      const int fallback_action = m.fallback ? m.fallback->act(obs) : -1;  // sees every frame, as the model
+      d.ms_policy = msSince(tp);
+      if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {
+        a = d.goal_bearing_rad > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal
+        note += std::string(note.empty() ? "" : "; ") + "goal " + num6(d.goal_bearing_rad * 180.0 / M_PI) +
+                " deg off the heading: turning in place";
+        if (m.stall) m.stall->reset();  // turning in place is no stall: the window starts after it
+      } else {
+        m.aligning = false;
+        if (m.stall && m.stall->step(obs.state[0])) {
+          a = fallback_action;
+          d.recovering = true;
+          note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
+        } else if (m.steering && m.steering->trackerAction() >= 0) {
+          a = m.steering->trackerAction();
+          d.tracking = true;
+          note += std::string(note.empty() ? "" : "; ") + "a narrow passage ahead: the path tracker drives";
+        }
+      }
+      const auto& q = m.policy.qPolicy().qValues();
+      d.q_values.resize(static_cast<std::size_t>(q.rows()));
+      for (Eigen::Index i = 0; i < q.rows(); ++i) d.q_values[static_cast<std::size_t>(i)] = q(i, 0);
     }
-    const auto& q = m.policy.qPolicy().qValues();
-    d.q_values.resize(static_cast<std::size_t>(q.rows()));
-    for (Eigen::Index i = 0; i < q.rows(); ++i) d.q_values[static_cast<std::size_t>(i)] = q(i, 0);
     d.action = a;
     const sim::Velocity cmd = sim::actionVelocity(a);
     r.command = {cmd.v_mps, cmd.w_radps};
