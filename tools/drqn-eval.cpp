@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,15 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
     fs::remove(tmp, ec);
     throw nav::Error(path + ": cannot write (" + ec.message() + ")");
   }
+}
+
+// The distance from the episode's last pose to its goal, metres, 3 decimals.
+std::string goalDistance(const nav::EpisodeResult& r) {
+  if (r.trajectory.empty()) return "";
+  const auto& p = r.trajectory.back();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", std::hypot(r.scenario.goal_x_m - p.x_m, r.scenario.goal_y_m - p.y_m));
+  return buf;
 }
 
 struct Target {
@@ -85,7 +95,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "write the metrics as JSON here");
   app.add_option("--failures", failures_path,
                  "write one CSV row per failed episode: outcome, the obstacle hit, its part, what the "
-                 "costmap showed there");
+                 "costmap showed there, who drove the last step, the distance left to the goal");
   app.add_option("--trajectories", traj_dir, "write top views of the first successes and every failure here");
   app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
       ->capture_default_str();
@@ -283,7 +293,7 @@ int main(int argc, char** argv) {
 
     std::vector<nav::Metrics> all;
     std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines;
-    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps\n";
+    std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps,goal_distance_m\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
       nav::EvalOptions opt;
@@ -317,7 +327,7 @@ int main(int argc, char** argv) {
         const int last = r.fallback.empty() ? 0 : r.fallback.back();
         failures_csv += std::string(",") + (last == 3 ? "scan" : last == 2 ? "tracker" : last == 1 ? "fallback" : "policy") + "," +
                         std::to_string(r.fallbackSteps() - r.trackerSteps()) + "," + std::to_string(r.trackerSteps()) +
-                        "\n";
+                        "," + goalDistance(r) + "\n";
       }
       if (recovery_config.enabled || tracker_config.enabled || scan_config.enabled) {
         // Steps and mean commanded forward speed by who drove (EpisodeResult::fallback's values:
