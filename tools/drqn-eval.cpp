@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
   app.add_option("--waypoint-clearance-cost", waypoint_config.clearance_cost,
                  "waypoints: extra cost per metre at the inflation's edge, falling to 0 across the band")
       ->capture_default_str();
+  app.add_option("--waypoint-blocked-cost", waypoint_config.blocked_cost,
+                 "waypoints: extra cost per metre through an obstacle cell or its inflation")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
                "waypoints: plan on the newest costmap alone instead of the episode's map");
   nav::TrackerConfig tracker_config;
@@ -221,7 +225,7 @@ int main(int argc, char** argv) {
       if (app.count("--waypoint-no-memory") == 0) waypoint_config.memory = trained.memory;
       if (app.count("--waypoint-clearance") == 0) waypoint_config.clearance_m = trained.clearance_m;
       if (app.count("--waypoint-clearance-cost") == 0) waypoint_config.clearance_cost = trained.clearance_cost;
-      waypoint_config.blocked_cost = trained.blocked_cost;
+      if (app.count("--waypoint-blocked-cost") == 0) waypoint_config.blocked_cost = trained.blocked_cost;
       waypoint_config.world_size_m = trained.world_size_m;
       waypoints = true;
     }
