@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
                "waypoints: plan on the newest costmap alone instead of the episode's map");
+  app.add_flag("--waypoint-fine", waypoint_config.fine,
+               "waypoints: keep the episode map at the costmap memory's resolution (0.05 m), copied one to one");
   nav::TrackerConfig tracker_config;
   bool no_tracker = false;
   app.add_flag("--tracker", tracker_config.enabled,
@@ -227,6 +229,7 @@ int main(int argc, char** argv) {
       if (app.count("--waypoint-clearance-cost") == 0) waypoint_config.clearance_cost = trained.clearance_cost;
       if (app.count("--waypoint-blocked-cost") == 0) waypoint_config.blocked_cost = trained.blocked_cost;
       waypoint_config.world_size_m = trained.world_size_m;
+      if (waypoint_config.fine && !waypoint_config.memory) throw nav::Error("--waypoint-fine needs the episode map (memory)");
       waypoints = true;
     }
     if (!recovery_config.enabled && (app.count("--recovery-controller") + app.count("--recovery-window") +

@@ -161,7 +161,10 @@ std::string recordInto(const EnvConfig& cfg, const Scenario& scenario, std::uint
           << "," << exact(p.yaw_rad) << "," << exact(v.v_mps) << "," << exact(v.w_radps) << "\n";
     if (env.episodeOver()) break;
     if (frame >= max_steps) break;
-    if (steering) steering->steer(obs, p.yaw_rad);
+    if (steering) {
+      steering->sense(env.costmap());
+      steering->steer(obs, p.yaw_rad);
+    }
     const int a = policy.act(obs);
     const Velocity av = actionVelocity(a);
     actions << frame << "," << t << "," << a << "," << fmt("%g", av.v_mps) << "," << fmt("%g", av.w_radps) << "\n";

@@ -442,6 +442,11 @@ void LocalCostmap::toTensor(float* out) const {
 bool LocalCostmap::hasPose() const { return impl_->has_pose; }
 Pose2D LocalCostmap::pose() const { return impl_->pose; }
 
+LocalCostmap::Memory LocalCostmap::memory() const {
+  const Impl& s = *impl_;
+  return Memory{s.state.data(), s.m, s.fres, s.ox, s.oy, s.anchor};
+}
+
 bool LocalCostmap::cellOf(double x_m, double y_m, int& row, int& col) const {
   const Impl& s = *impl_;
   if (!std::isfinite(x_m) || !std::isfinite(y_m) || !s.insideWindow(x_m, y_m)) return false;

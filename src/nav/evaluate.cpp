@@ -66,6 +66,7 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
   policy.reset();
   double last_w = 0.0;
   for (;;) {
+    policy.sense(env.costmap());
     const int a = policy.act(obs);
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);

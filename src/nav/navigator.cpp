@@ -640,6 +640,7 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
       if (m.steering) {
         if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.steering->reset();  // a new goal
         m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;
+        m.steering->sense(m.perception.costmap());
         m.steering->steer(obs, odom.yaw);
       }
       a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole

@@ -323,6 +323,8 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   } catch (const std::exception& e) {
     throw Error(e.what());
   }
+  if (c.waypoints.fine)
+    throw Error("waypoints.fine: training steers on the observations' own maps; fine is for drqn-eval and the navigator");
   if (c.tracker.enabled && !c.waypoints.enabled)
     throw Error("tracker.enabled: the passage tracker follows the waypoint planner's path; set waypoints.enabled");
   if (c.tracker.enabled && c.algorithm == "ppo")

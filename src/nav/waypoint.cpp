@@ -1,5 +1,6 @@
 #include "drqn/nav/waypoint.hpp"
 
+#include "drqn/costmap/costmap.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
@@ -35,6 +36,7 @@ void WaypointConfig::validate() const {
   check("lookahead", lookahead_m, 0.1, 10.0);
   check("world_size", world_size_m, 1.0, 200.0);
   check("period", period_s, 1e-3, 10.0);
+  if (fine && !memory) throw Error("waypoint config: fine needs memory");
 }
 
 WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
@@ -54,6 +56,7 @@ WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
       else if (key == "blocked_cost") c.blocked_cost = kv.second.as<double>();
       else if (key == "lookahead") c.lookahead_m = kv.second.as<double>();
       else if (key == "world_size") c.world_size_m = kv.second.as<double>();
+      else if (key == "fine") c.fine = kv.second.as<bool>();
       else throw Error("waypoints: unknown key '" + key + "'" + where);
     } catch (const YAML::Exception&) {
       throw Error("waypoints." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
@@ -310,11 +313,18 @@ WaypointPlan WaypointPlanner::plan(const std::uint8_t* map, double sx, double sy
 
 namespace {
 
+// The planner's grid: the costmap's image, the episode map at the image's resolution, or
+// (fine) at the memory's.
+double plannerResolution(const WaypointConfig& config, const costmap::CostmapConfig& map) {
+  return config.fine ? map.resolution_m / map.memory_subdivision : map.resolution_m;
+}
+
 int worldCells(const WaypointConfig& config, const costmap::CostmapConfig& map) {
   config.validate();
   map.validate();
   if (!config.memory) return map.cells();
-  return static_cast<int>(std::lround(config.world_size_m / map.resolution_m));
+  const int n = static_cast<int>(std::lround(config.world_size_m / plannerResolution(config, map)));
+  return config.fine ? n + n % 2 : n;  // fine: even, so that the grid's centre is a cell corner
 }
 
 }  // namespace
@@ -323,7 +333,7 @@ WaypointSteering::WaypointSteering(const WaypointConfig& config, const costmap::
     : config_(config),
       local_cells_(map.cells()),
       resolution_m_(map.resolution_m),
-      planner_(config, worldCells(config, map), map.resolution_m) {}
+      planner_(config, worldCells(config, map), plannerResolution(config, map)) {}
 
 void WaypointSteering::setTracker(const TrackerConfig& tracker) {
   tracker.validate();
@@ -336,6 +346,7 @@ void WaypointSteering::reset() {
   heading_ = 0.0;
   world_.clear();
   last_ = {};
+  sensed_ = nullptr;
 }
 
 void WaypointSteering::remember(const std::uint8_t* local, double px, double py) {
@@ -374,6 +385,7 @@ const std::uint8_t* newestMap(const sim::Observation& observation, int cells) {
 }  // namespace
 
 void WaypointSteering::steer(sim::Observation& observation) {
+  if (config_.fine) return steerFine(observation);
   const std::uint8_t* newest = newestMap(observation, local_cells_);
   // The episode map's axes: the first step's heading; then ω·period per step.
   if (started_) heading_ += observation.state[3] * config_.period_s;
@@ -381,6 +393,7 @@ void WaypointSteering::steer(sim::Observation& observation) {
 }
 
 void WaypointSteering::steer(sim::Observation& observation, double heading_rad) {
+  if (config_.fine) return steerFine(observation);  // the heading is the sensed costmap's
   const std::uint8_t* newest = newestMap(observation, local_cells_);
   heading_ = heading_rad;
   steerAt(observation, newest);
@@ -402,11 +415,67 @@ void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t
   const double gx_r = d * std::cos(b), gy_r = d * std::sin(b);
   const double px = -(ch * gx_r - sh * gy_r), py = -(sh * gx_r + ch * gy_r);
   remember(newest, px, py);
-  last_ = planner_.plan(world_.data(), px, py, 0.0, 0.0);
-  track(world_.data(), px, py, heading_, 0.0, 0.0);
+  planAndSteer(observation, px, py, heading_, 0.0, 0.0);
+}
+
+void WaypointSteering::planAndSteer(sim::Observation& observation, double px, double py, double heading,
+                                    double gx, double gy) {
+  last_ = planner_.plan(world_.data(), px, py, gx, gy);
+  track(world_.data(), px, py, heading, gx, gy);
   if (last_.goal_reached) return;
+  const double ch = std::cos(heading), sh = std::sin(heading);
   const double dx = last_.x_m - px, dy = last_.y_m - py;
   observation.state[1] = static_cast<float>(std::atan2(-sh * dx + ch * dy, ch * dx + sh * dy));
+}
+
+void WaypointSteering::steerFine(sim::Observation& observation) {
+  const costmap::LocalCostmap* map = sensed_;
+  sensed_ = nullptr;
+  if (map == nullptr || !map->hasPose()) throw Error("waypoints: fine needs the costmap of each observation (sense())");
+  const costmap::LocalCostmap::Memory mem = map->memory();
+  if (std::fabs(mem.resolution_m - planner_.resolution()) > 1e-12 * planner_.resolution()) {
+    throw Error("waypoints: the sensed costmap's memory is at " + std::to_string(mem.resolution_m) +
+                " m, the planner's grid at " + std::to_string(planner_.resolution()) + " m");
+  }
+  const double res = mem.resolution_m;
+  const int n = planner_.cells();
+  // The robot in the anchor frame.
+  const costmap::Pose2D pose = map->pose();
+  const double ca = std::cos(mem.anchor.yaw_rad), sa = std::sin(mem.anchor.yaw_rad);
+  const double dx = pose.x_m - mem.anchor.x_m, dy = pose.y_m - mem.anchor.y_m;
+  const double ax = ca * dx + sa * dy, ay = -sa * dx + ca * dy;
+  const double heading = pose.yaw_rad - mem.anchor.yaw_rad;
+  const bool same_anchor = mem.anchor.x_m == anchor_.x_m && mem.anchor.y_m == anchor_.y_m &&
+                           mem.anchor.yaw_rad == anchor_.yaw_rad;
+  if (!started_ || !same_anchor) {
+    // The goal (standing still) from its distance and bearing; the map's origin is the memory
+    // cell corner at or below it, so that memory cells land on episode cells one to one.
+    const double d = observation.state[0], b = observation.state[1];
+    const double gx = ax + d * std::cos(heading + b), gy = ay + d * std::sin(heading + b);
+    origin_i_ = static_cast<long>(std::floor(gx / res));
+    origin_j_ = static_cast<long>(std::floor(gy / res));
+    goal_x_ = gx - origin_i_ * res;
+    goal_y_ = gy - origin_j_ * res;
+    anchor_ = mem.anchor;
+    world_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), kUnknown);
+    started_ = true;
+  }
+  // Known memory cells, one to one: global index I = origin_i + n/2 - 1 - row (the planner's
+  // rows run from +x to -x), likewise for columns.
+  const long top = origin_i_ + n / 2 - 1, left = origin_j_ + n / 2 - 1;
+  for (int i = 0; i < mem.size; ++i) {
+    const long r = top - (mem.origin_i + i);
+    if (r < 0 || r >= n) continue;
+    const std::uint8_t* row = mem.cells + static_cast<std::size_t>(i) * static_cast<std::size_t>(mem.size);
+    for (int j = 0; j < mem.size; ++j) {
+      if (row[j] == kUnknown) continue;
+      const long c = left - (mem.origin_j + j);
+      if (c < 0 || c >= n) continue;
+      world_[static_cast<std::size_t>(r * n + c)] = row[j];
+    }
+  }
+  heading_ = heading;
+  planAndSteer(observation, ax - origin_i_ * res, ay - origin_j_ * res, heading, goal_x_, goal_y_);
 }
 
 void WaypointSteering::track(const std::uint8_t* map, double px, double py, double heading, double gx,
@@ -414,7 +483,7 @@ void WaypointSteering::track(const std::uint8_t* map, double px, double py, doub
   tracker_action_ = -1;
   if (!tracker_.enabled) return;
   const int n = planner_.cells();
-  const double res = resolution_m_, half = 0.5 * n * res;
+  const double res = planner_.resolution(), half = 0.5 * n * res;
   // The polyline robot -> path cell centres -> goal (a buffer kept across steps).
   std::vector<std::array<double, 2>>& line = track_line_;
   line.clear();

@@ -292,5 +292,59 @@ TEST(CostmapRolling, LongDriveScrollsTheMemory) {
   }
 }
 
+TEST(CostmapRolling, MemoryHoldsEachMarkInItsAnchorFrameCell) {
+  LocalCostmap map(markOnly());
+  const Pose2D start{1.0, -0.5, 0.3};
+  Pose2D p = start;
+  std::vector<std::pair<double, double>> world;
+  for (int k = 0; k < 25; ++k) {
+    double wx, wy;
+    robotToWorld(p, 1.53, 0.07, wx, wy);  // off the cell edges (the cloud is float)
+    world.push_back({wx, wy});
+    map.update(cloudOf({{1.53f, 0.07f, 0.3f}}), p, kCamera);
+    const LocalCostmap::Memory mem = map.memory();
+    ASSERT_EQ(mem.size, 194);  // 2 ceil((3 sqrt 2 + 0.5) / 0.05) + 4
+    ASSERT_DOUBLE_EQ(mem.resolution_m, 0.05);
+    ASSERT_EQ(mem.anchor.x_m, start.x_m);
+    ASSERT_EQ(mem.anchor.yaw_rad, start.yaw_rad);
+    // Anchor-frame memory index of a world point.
+    auto index = [&](double wx, double wy) {
+      double ax, ay;
+      worldToRobot(mem.anchor, wx, wy, ax, ay);
+      const long i = static_cast<long>(std::floor(ax / 0.05)) - mem.origin_i;
+      const long j = static_cast<long>(std::floor(ay / 0.05)) - mem.origin_j;
+      return (i < 0 || j < 0 || i >= mem.size || j >= mem.size) ? -1L : i * mem.size + j;
+    };
+    std::set<long> marked;
+    for (const auto& w : world) {
+      double x, y;
+      worldToRobot(p, w.first, w.second, x, y);
+      const long i = index(w.first, w.second);
+      if (std::hypot(x, y) <= 2.8) {
+        ASSERT_GE(i, 0);
+        EXPECT_EQ(mem.cells[i], OBSTACLE) << "step " << k << ": mark at (" << w.first << ", " << w.second << ")";
+      }
+      if (i >= 0) marked.insert(i);
+    }
+    // Every OBSTACLE memory cell holds a mark, and its centre lies in an OBSTACLE image cell.
+    int obstacles = 0;
+    for (long i = 0; i < static_cast<long>(mem.size) * mem.size; ++i) {
+      if (mem.cells[i] != OBSTACLE) continue;
+      ++obstacles;
+      EXPECT_TRUE(marked.count(i)) << "step " << k << ": memory cell " << i << " holds no mark";
+      double wx, wy, x, y;
+      robotToWorld(mem.anchor, (mem.origin_i + i / mem.size + 0.5) * 0.05, (mem.origin_j + i % mem.size + 0.5) * 0.05,
+                   wx, wy);
+      worldToRobot(p, wx, wy, x, y);
+      int r, c;
+      ASSERT_TRUE(map.cellOf(x, y, r, c));
+      EXPECT_EQ(map.at(r, c), OBSTACLE);
+    }
+    EXPECT_GE(obstacles, 1);
+    p = along(p, 0.15, 0.0, 0.05);
+  }
+  EXPECT_NE(map.memory().origin_i, -97);  // the grid scrolled on the way
+}
+
 }  // namespace
 }  // namespace drqn::costmap::test

@@ -233,6 +233,10 @@ std::string message(const std::string& yaml) {
   return "no error";
 }
 
+TEST(Configs, FineWaypointsAreForEvaluationOnly) {
+  EXPECT_NE(message("{waypoints: {enabled: true, fine: true}}").find("waypoints.fine"), std::string::npos);
+}
+
 TEST(Configs, PpoSettingsAreValidatedByName) {
   EXPECT_EQ(message("{algorithm: ppo}"), "no error");  // ppo3 and the PpoConfig defaults
   EXPECT_EQ(TrainConfig::fromYaml(YAML::Load("{algorithm: ppo}")).network, "ppo3");

@@ -107,6 +107,32 @@ TEST(Evaluate, StepsOfTheFallbackAreCounted) {
   EXPECT_EQ(plain[0].fallback.size(), 200u);
 }
 
+// runEpisodes hands each step's costmap through the scan and the recovery wrappers to a fine
+// planner (which throws without it); in an empty arena it steers like the coarse one.
+TEST(Evaluate, FineWaypointsSeeTheCostmapOfEveryStep) {
+  EvalOptions opt;
+  opt.episodes = 1;
+  opt.threads = 1;
+  const sim::EnvConfig env = emptyArena(2.0);
+  RecoveryConfig rc;
+  rc.enabled = true;
+  ScanConfig sc;
+  sc.enabled = true;
+  auto run = [&](bool fine) {
+    WaypointConfig wc;
+    wc.enabled = true;
+    wc.fine = fine;
+    auto steered = std::make_unique<WaypointPolicy>(
+        std::make_unique<RecoveryPolicy>(std::make_unique<GreedyGoalPolicy>(), std::make_unique<GreedyGoalPolicy>(), rc),
+        wc, env.costmap);
+    return runEpisodes(env, ScanPolicy(std::move(steered), sc, env.robot.period_s), opt);
+  };
+  const auto fine = run(true), coarse = run(false);
+  ASSERT_EQ(fine.size(), 1u);
+  EXPECT_TRUE(fine[0].success);
+  EXPECT_EQ(fine[0].actions, coarse[0].actions);
+}
+
 TEST(Evaluate, CollisionIsCountedAndEndsTheEpisode) {
   sim::EnvConfig env = emptyArena(2.0);
   sim::ObstacleSpec box;

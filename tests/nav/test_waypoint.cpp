@@ -4,11 +4,13 @@
 
 #include "drqn/nav/policy.hpp"
 
+#include "drqn/costmap/costmap.hpp"
 #include "drqn/costmap/types.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -263,6 +265,86 @@ TEST(WaypointPolicy, EpisodeMapPlacesCellsByTheIntegratedHeadingAndTheGoal) {
   // reset() forgets the episode.
   p.reset();
   EXPECT_TRUE(p.steering().episodeMap().empty());
+}
+
+// fine: the episode map at the costmap memory's 0.05 m in the anchor's axes, origin at the memory
+// cell corner at or below the goal; cells placed by world geometry computed here independently.
+TEST(WaypointPolicy, FineEpisodeMapCopiesTheCostmapMemoryCellByCell) {
+  std::vector<sim::Observation> seen;
+  WaypointConfig c;
+  c.fine = true;
+  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
+  costmap::CostmapConfig mc;
+  mc.raytrace_clearing = false;
+  costmap::LocalCostmap map(mc);
+  const pointcloud::DepthCamera camera;
+  const double goal_x = 5.0, goal_y = 3.0;
+  auto step = [&](const sim::Pose2D& pose, float x, float y, float z) {
+    pointcloud::Cloud cloud;
+    cloud.push_back(pointcloud::Point(x, y, z));
+    map.update(cloud, costmap::Pose2D{pose.x_m, pose.y_m, pose.yaw_rad}, camera);
+    sim::Observation o;
+    o.maps.assign(std::size_t{3} * kN * kN, costmap::UNKNOWN);
+    o.state = sim::observationState(pose, goal_x, goal_y, sim::Velocity{});
+    p.sense(map);
+    p.act(o);
+  };
+  // The cell of world point (wx, wy) in the episode map (anchor pose a, 400 cells of 0.05 m).
+  const sim::Pose2D a{1.0, 2.0, 0.5};
+  auto toAnchor = [&](double wx, double wy, double& x, double& y) {
+    const double dx = wx - a.x_m, dy = wy - a.y_m;
+    x = std::cos(a.yaw_rad) * dx + std::sin(a.yaw_rad) * dy;
+    y = -std::sin(a.yaw_rad) * dx + std::cos(a.yaw_rad) * dy;
+  };
+  double gax, gay;
+  toAnchor(goal_x, goal_y, gax, gay);
+  const double ox = std::floor(gax / 0.05) * 0.05, oy = std::floor(gay / 0.05) * 0.05;
+  auto episodeCell = [&](double wx, double wy) {
+    double x, y;
+    toAnchor(wx, wy, x, y);
+    return static_cast<std::size_t>(std::floor((10.0 - (x - ox)) / 0.05) * 400 + std::floor((10.0 - (y - oy)) / 0.05));
+  };
+  auto world = [](const sim::Pose2D& pose, double x, double y, double& wx, double& wy) {
+    wx = pose.x_m + std::cos(pose.yaw_rad) * x - std::sin(pose.yaw_rad) * y;
+    wy = pose.y_m + std::sin(pose.yaw_rad) * x + std::cos(pose.yaw_rad) * y;
+  };
+  EXPECT_THROW(p.act(observation(grid(kN, costmap::UNKNOWN), 4.0f, 0.0f, 0.0f, 0.0f)), Error) << "no costmap sensed";
+  p.reset();
+  step(a, 1.52f, 0.33f, 0.3f);
+  const auto& m = p.steering().episodeMap();
+  ASSERT_EQ(m.size(), 400u * 400u);
+  double wx, wy;
+  world(a, 1.52, 0.33, wx, wy);
+  EXPECT_EQ(m[episodeCell(wx, wy)], costmap::OBSTACLE);
+  EXPECT_EQ(std::count(m.begin(), m.end(), costmap::OBSTACLE), 1);
+  // The robot drove and turned: the first mark stays where it was, the second lands at its cell.
+  const sim::Pose2D b{1.4, 2.3, 1.1};
+  step(b, 2.01f, -0.77f, 0.6f);
+  EXPECT_EQ(m[episodeCell(wx, wy)], costmap::OBSTACLE) << "remembered";
+  double wx2, wy2;
+  world(b, 2.01, -0.77, wx2, wy2);
+  EXPECT_EQ(m[episodeCell(wx2, wy2)], costmap::OBSTACLE);
+  EXPECT_EQ(std::count(m.begin(), m.end(), costmap::OBSTACLE), 2);
+  // The plan starts at the robot's cell and ends at the goal's.
+  const auto& plan = p.steering().lastPlan();
+  ASSERT_FALSE(plan.path.empty());
+  double rx, ry;
+  toAnchor(b.x_m, b.y_m, rx, ry);
+  EXPECT_LT(std::hypot(plan.path.front()[0] - (rx - ox), plan.path.front()[1] - (ry - oy)), 0.11);  // a 3x3 start
+  EXPECT_LT(std::hypot(plan.path.back()[0] - (gax - ox), plan.path.back()[1] - (gay - oy)), 0.04);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_NEAR(seen[1].state[1], sim::observationState(b, goal_x, goal_y, sim::Velocity{})[1], 1e-5)
+      << "nothing in the way: the goal's own bearing";
+  // A new anchor (the costmap was reset) starts a new episode map.
+  map.reset();
+  step(b, 1.52f, 0.33f, 0.3f);
+  EXPECT_EQ(std::count(m.begin(), m.end(), costmap::OBSTACLE), 1);
+  // fine needs memory; the YAML key.
+  WaypointConfig bad;
+  bad.fine = true;
+  bad.memory = false;
+  EXPECT_THROW(bad.validate(), Error);
+  EXPECT_TRUE(WaypointConfig::fromYaml(YAML::Load("{fine: true}")).fine);
 }
 
 // A policy with a fixed action that may claim its fallback drove (a RecoveryPolicy's stall).

@@ -78,6 +78,20 @@ class LocalCostmap {
   /// The image cell containing the robot-frame point (x_m, y_m); false if outside the window.
   bool cellOf(double x_m, double y_m, int& row, int& col) const;
 
+  /// The world-aligned memory behind the image (docs/costmap.md, "Memory"): size x size cells
+  /// of resolution_m (config resolution / memory_subdivision) holding FREE, UNKNOWN or
+  /// OBSTACLE; cell (i, j), index i*size + j, covers anchor-frame x in
+  /// [(origin_i + i) res, (origin_i + i + 1) res) and y in [(origin_j + j) res, ...). Cells
+  /// outside the window are UNKNOWN. `cells` is valid until the next non-const call.
+  struct Memory {
+    const std::uint8_t* cells = nullptr;
+    int size = 0;
+    double resolution_m = 0.0;
+    long origin_i = 0, origin_j = 0;
+    Pose2D anchor;  ///< odometry pose of the grid's frame: the first pose after reset()
+  };
+  Memory memory() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -31,6 +31,10 @@ class Policy {
   virtual ~Policy() = default;
   virtual void reset() = 0;
   virtual int act(const sim::Observation& observation) = 0;
+  /// The costmap the next observation was sensed with, given before act() by loops that have
+  /// it (evaluation, the navigator); it must outlive that act(). Wrappers pass it on; only a
+  /// WaypointPolicy with WaypointConfig::fine uses it. No-op by default.
+  virtual void sense(const costmap::LocalCostmap& map) { (void)map; }
   virtual std::unique_ptr<Policy> clone() const = 0;
   virtual std::string name() const = 0;
   /// Whether the last act() returned a fallback controller's action (RecoveryPolicy, also
@@ -162,6 +166,10 @@ class WaypointPolicy : public Policy {
   /// still sees every observation). Throws Error for a bad config.
   void setTracker(const TrackerConfig& tracker) { steering_.setTracker(tracker); }
   int act(const sim::Observation& observation) override;
+  void sense(const costmap::LocalCostmap& map) override {
+    steering_.sense(map);
+    inner_->sense(map);
+  }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+waypoints"; }
   /// The tracker's or the inner policy's fallback drove the last step.
@@ -190,6 +198,10 @@ class RecoveryPolicy : public Policy {
 
   void reset() override;
   int act(const sim::Observation& observation) override;
+  void sense(const costmap::LocalCostmap& map) override {
+    primary_->sense(map);
+    fallback_->sense(map);
+  }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<RecoveryPolicy>(*this); }
   std::string name() const override { return primary_->name() + "+recovery"; }
   bool fallbackActed() const override { return recovering(); }
@@ -232,6 +244,7 @@ class ScanPolicy : public Policy {
 
   void reset() override;
   int act(const sim::Observation& observation) override;
+  void sense(const costmap::LocalCostmap& map) override { inner_->sense(map); }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<ScanPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+scan"; }
   bool fallbackActed() const override { return !scan_.scanning() && inner_->fallbackActed(); }

@@ -14,6 +14,9 @@
 namespace YAML {
 class Node;
 }
+namespace drqn::costmap {
+class LocalCostmap;
+}
 
 namespace drqn::nav {
 
@@ -39,6 +42,11 @@ struct WaypointConfig {
   /// newest costmap alone, which forgets what left its 6 m window.
   bool memory = true;           ///< [memory]
   double world_size_m = 20.0;  ///< [world_size] side of the episode map, m
+  /// Keep the episode map at the costmap memory's resolution (0.05 m by default) in its
+  /// world-aligned frame, its known cells copied one to one from the costmap given to
+  /// WaypointSteering::sense() before each step, with the robot's heading and position taken
+  /// from the costmap's pose: no resampling. Needs memory; steering then needs sense().
+  bool fine = false;  ///< [fine]
   double period_s = 0.2;       ///< control period, for the heading integration (the robot's), s
   /// Throws Error naming the field out of its domain.
   void validate() const;
@@ -130,8 +138,12 @@ class WaypointSteering {
   WaypointSteering(const WaypointConfig& config, const costmap::CostmapConfig& map);
 
   void reset();
-  /// Steers `observation` in place (the newest of its maps is planned on). Throws Error for an
-  /// observation whose maps do not fit the costmap.
+  /// The costmap the next observation was sensed with (config fine: needed before every
+  /// steer(); otherwise ignored). It must outlive that steer() call.
+  void sense(const costmap::LocalCostmap& map) { sensed_ = &map; }
+  /// Steers `observation` in place (the newest of its maps is planned on, or with fine the
+  /// sensed costmap's memory). Throws Error for an observation whose maps do not fit the
+  /// costmap, or with fine when no costmap of a fitting geometry was sensed.
   void steer(sim::Observation& observation);
   /// The same with the robot's heading known (a robot's odometry yaw): the episode map's axes are
   /// then those of the heading's frame and nothing is integrated.
@@ -144,14 +156,18 @@ class WaypointSteering {
   /// the path ahead is not narrow.
   int trackerAction() const { return tracker_action_; }
   /// The last plan; with memory its waypoint and path are in the episode map's frame (goal at
-  /// the origin, x along the first heading).
+  /// the origin, x along the first heading; with fine: the costmap anchor's axes, origin at
+  /// the memory-cell corner at or below the goal).
   const WaypointPlan& lastPlan() const { return last_; }
-  /// The episode map (memory mode; empty before the first step), costmap encoding.
+  /// The episode map (memory mode; empty before the first step), costmap encoding, a
+  /// planner-sized square grid (at the memory's resolution with fine).
   const std::vector<std::uint8_t>& episodeMap() const { return world_; }
 
  private:
   void remember(const std::uint8_t* local, double px, double py);
   void steerAt(sim::Observation& observation, const std::uint8_t* newest);
+  void steerFine(sim::Observation& observation);
+  void planAndSteer(sim::Observation& observation, double px, double py, double heading, double gx, double gy);
   void track(const std::uint8_t* map, double px, double py, double heading, double gx, double gy);
 
   WaypointConfig config_;
@@ -165,6 +181,11 @@ class WaypointSteering {
   std::vector<std::uint8_t> world_;
   bool started_ = false;
   double heading_ = 0.0;
+  const costmap::LocalCostmap* sensed_ = nullptr;
+  // fine: the costmap anchor of the episode map, and its origin as a global memory index.
+  costmap::Pose2D anchor_;
+  long origin_i_ = 0, origin_j_ = 0;
+  double goal_x_ = 0.0, goal_y_ = 0.0;  // the goal in the episode map's frame
 };
 
 }  // namespace drqn::nav
