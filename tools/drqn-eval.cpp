@@ -409,9 +409,12 @@ int main(int argc, char** argv) {
     if (shield && policy_name == "model")
       std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
                     shield_config.margin_m);
-    char waypoint_text[96] = "";
+    char waypoint_text[128] = "";
     if (waypoints)
-      std::snprintf(waypoint_text, sizeof waypoint_text, " (waypoints: lookahead %g m)", waypoint_config.lookahead_m);
+      std::snprintf(waypoint_text, sizeof waypoint_text, " (waypoints: lookahead %g m, inflation %g m, episode map at %g m)",
+                    waypoint_config.lookahead_m, waypoint_config.inflation_m,
+                    waypoint_config.fine ? base.costmap.resolution_m / base.costmap.memory_subdivision
+                                         : base.costmap.resolution_m);
     char recovery_text[128] = "";
     if (recovery_config.enabled)
       std::snprintf(recovery_text, sizeof recovery_text, " (recovery: %s after %d steps without %g m of progress, %d steps)",

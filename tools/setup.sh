@@ -56,15 +56,16 @@ fi
 cmake --build "$build_dir" -j "$(nproc)" >"$log" 2>&1 || fail "build"
 
 if ((run_main)); then
-  # The main job: the shipped DRQN model, steered by the waypoint planner on its own map
-  # (docs/waypoints.md), a path tracker through the narrow passages of the planner's path
+  # The main job: the shipped DRQN model, steered by the waypoint planner on its own map, kept
+  # at the costmap memory's 0.05 m (docs/waypoints.md), a path tracker through the narrow passages of the planner's path
   # (docs/waypoints.md, "Narrow passages"), DWA as the recovery controller while it stalls (docs/recovery.md),
   # the outlier filter's radius rescue keeping thin rows of voxels (docs/pointcloud.md), a look around at the
   # start (docs/scan.md), on the three scenario families, 200 episodes each (seeds 0-199, the same episodes for
   # every method), with the paper's metrics.
   model=$root/data/models/drqn.bin
   echo "drqn: evaluating $(basename "$model") with waypoints, the passage tracker, recovery, the outlier rescue and the start scan on random (final curriculum level), office-like and coffee-like scenarios"
-  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --tracker --recovery --rescue 2 --scan --scenario all --episodes "${DRQN_EPISODES:-200}" \
+  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --waypoint-fine --waypoint-inflation 0.225 \
+    --tracker --tracker-clearance 0.55 --recovery --rescue 2 --scan --scenario all --episodes "${DRQN_EPISODES:-200}" \
     --json "$build_dir/eval-main.json" --quiet
   echo "metrics as JSON: $build_dir/eval-main.json (pictures: add --trajectories DIR to drqn-eval)"
 fi

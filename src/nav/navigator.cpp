@@ -189,6 +189,8 @@ void NavigatorConfig::validate() const {
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
+  if ((planner_fine || planner_inflation_m >= 0) && waypoints == Waypoints::Off)
+    throw NavigatorError("navigator config: planner: the planner's keys need the waypoint steering (waypoints: on or model)");
   if (tracker.enabled && waypoints == Waypoints::Off)
     throw NavigatorError("navigator config: tracker.enabled needs the waypoint steering (waypoints: on or model)");
   for (double v : {mount.x_m, mount.y_m, mount.z_m, mount.roll_rad, mount.pitch_rad, mount.yaw_rad}) {
@@ -220,7 +222,8 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "recovery", "tracker", "scan"});
+                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "planner", "recovery", "tracker",
+                    "scan"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -312,6 +315,16 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
       c.waypoints = Waypoints::Off;
     } else {
       throw NavigatorError("navigator config: waypoints: '" + s + "' is not model, on or off" + lineOf(n["waypoints"]));
+    }
+  }
+  if (const YAML::Node pl = n["planner"]) {
+    checkKeys(pl, "planner", {"fine", "inflation"});
+    if (pl["fine"]) c.planner_fine = read<bool>(pl["fine"], "planner.fine");
+    if (pl["inflation"]) {
+      c.planner_inflation_m = readFinite(pl["inflation"], "planner.inflation");
+      if (c.planner_inflation_m < 0 || c.planner_inflation_m > 2)
+        throw NavigatorError("navigator config: planner.inflation = " + num6(c.planner_inflation_m) +
+                             " must be in [0, 2] m" + lineOf(pl["inflation"]));
     }
   }
   if (const YAML::Node r = n["recovery"]) {
@@ -412,6 +425,9 @@ std::string NavigatorConfig::toYaml() const {
     << "turn_in_place_deg: " << num(turn_in_place_rad * 180.0 / M_PI) << "\n"
     << "velocity_source: " << (velocity_source == VelocitySource::Odometry ? "odometry" : "command") << "\n"
     << "waypoints: " << (waypoints == Waypoints::On ? "on" : waypoints == Waypoints::Off ? "off" : "model") << "\n"
+    << "planner:\n"
+    << "  fine: " << (planner_fine ? "true" : "false") << "\n"
+    << (planner_inflation_m >= 0 ? "  inflation: " + num(planner_inflation_m) + "\n" : std::string())
     << "recovery:\n"
     << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
     << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
@@ -473,7 +489,13 @@ struct Navigator::Impl {
       nav::WaypointConfig w = policy.info().waypoints;  // the model's planner keys, or the defaults
       w.enabled = true;
       w.period_s = c.period_s;
-      steering.emplace(w, c.costmap);
+      w.fine = c.planner_fine;
+      if (c.planner_inflation_m >= 0) w.inflation_m = c.planner_inflation_m;
+      try {
+        steering.emplace(w, c.costmap);
+      } catch (const nav::Error& e) {
+        throw NavigatorError(std::string("navigator: planner: ") + e.what());
+      }
       steering->setTracker(c.tracker);
     } else if (c.tracker.enabled) {
       throw NavigatorError("navigator: tracker.enabled needs the waypoint steering, and the model was not trained "

@@ -53,14 +53,14 @@ Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uin
                    bool* steered = nullptr, bool force_steering = false,
                    const nav::RecoveryConfig* recovery = nullptr, int* recoveries = nullptr,
                    const nav::TrackerConfig* tracker = nullptr, int* tracked_steps = nullptr,
-                   const nav::ScanConfig* scan = nullptr) {
+                   const nav::ScanConfig* scan = nullptr, const nav::WaypointConfig* planner = nullptr) {
   sim::Env env(cfg);
   std::optional<nav::StartScan> start_scan;
   if (scan) start_scan.emplace(*scan, cfg.robot.period_s);
   nav::ModelPolicy model_policy = nav::ModelPolicy::load(model);
   std::optional<nav::WaypointSteering> steering;
   if (model_policy.info().waypoints.enabled || force_steering)
-    steering.emplace(model_policy.info().waypoints, cfg.costmap);
+    steering.emplace(planner ? *planner : model_policy.info().waypoints, cfg.costmap);
   if (steering && tracker) steering->setTracker(*tracker);
   if (tracked_steps) *tracked_steps = 0;
   std::unique_ptr<nav::Policy> owned = std::make_unique<nav::ModelPolicy>(std::move(model_policy));
@@ -80,6 +80,7 @@ Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uin
     }
     if (steering) {
       const float goal_bearing = obs.state[1];
+      steering->sense(env.costmap());
       steering->steer(obs, env.pose().yaw_rad);
       if (steered && obs.state[1] != goal_bearing) *steered = true;
     }
@@ -115,9 +116,14 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
                          NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model,
                          const nav::RecoveryConfig* recovery = nullptr, int* recovering_steps = nullptr,
                          const nav::TrackerConfig* tracker = nullptr, int* tracking_steps = nullptr,
-                         const nav::ScanConfig* scan = nullptr, int* scanning_steps = nullptr) {
+                         const nav::ScanConfig* scan = nullptr, int* scanning_steps = nullptr,
+                         const nav::WaypointConfig* planner = nullptr) {
   sim::Env env(cfg);
   NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  if (planner) {
+    nc.planner_fine = planner->fine;
+    nc.planner_inflation_m = planner->inflation_m;
+  }
   if (scan) nc.scan = *scan;
   if (scanning_steps) *scanning_steps = 0;
   nc.waypoints = waypoints;
@@ -307,6 +313,48 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
   const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
   EXPECT_TRUE(back.scan.enabled);
   EXPECT_DOUBLE_EQ(back.scan.turn_deg, 270.0);
+}
+
+// The main job's planner settings (the fine episode map, inflation 0.225 m; tracker clearance
+// 0.55 m) through the Navigator's `planner` keys: the same actions as the closed loop.
+TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
+  const std::string model = tinyModel("drqn_fine", rl::drqnConfig(), 29);
+  sim::EnvConfig cfg = randomFamily(0);
+  cfg.scenario.family = sim::Family::Coffee;
+  nav::RecoveryConfig rc;
+  rc.enabled = true;
+  nav::TrackerConfig tc;
+  tc.enabled = true;
+  tc.clearance_m = 0.55;
+  nav::ScanConfig sc;
+  sc.enabled = true;
+  nav::WaypointConfig wc;
+  wc.enabled = true;
+  wc.fine = true;
+  wc.inflation_m = 0.225;
+  for (std::uint64_t seed : {3u, 4u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    int ref_tracked = 0;
+    const Episode ref = closedLoop(cfg, model, seed, 120, nullptr, true, &rc, nullptr, &tc, &ref_tracked, &sc, &wc);
+    const Episode got = throughNavigator(cfg, model, seed, 120, nullptr, NavigatorConfig::Waypoints::On, &rc, nullptr,
+                                         &tc, nullptr, &sc, nullptr, &wc);
+    ASSERT_GT(ref.actions.size(), 60u);
+    EXPECT_GT(ref_tracked, 0);
+    EXPECT_EQ(got.actions, ref.actions);
+    EXPECT_NE(got.actions, closedLoop(cfg, model, seed, 120, nullptr, true, &rc, nullptr, &tc, nullptr, &sc).actions)
+        << "the coarse map drives otherwise";
+  }
+  // The keys, their errors and the YAML round trip.
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {inflation: -1}}")), NavigatorError);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {finer: true}}")), NavigatorError);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {fine: true}}")), NavigatorError);
+  const NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load("{planner: {fine: true, inflation: 0.225}}"));
+  EXPECT_TRUE(nc.planner_fine);
+  EXPECT_DOUBLE_EQ(nc.planner_inflation_m, 0.225);
+  const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
+  EXPECT_TRUE(back.planner_fine);
+  EXPECT_DOUBLE_EQ(back.planner_inflation_m, 0.225);
+  EXPECT_LT(NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml())).planner_inflation_m, 0.0);
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {
