@@ -298,9 +298,9 @@ TEST(CostmapRolling, MemoryHoldsEachMarkInItsAnchorFrameCell) {
   Pose2D p = start;
   std::vector<std::pair<double, double>> world;
   for (int k = 0; k < 25; ++k) {
-    double wx, wy;
-    robotToWorld(p, 1.53, 0.07, wx, wy);  // off the cell edges (the cloud is float)
-    world.push_back({wx, wy});
+    double mx, my;
+    robotToWorld(p, 1.53, 0.07, mx, my);  // off the cell edges (the cloud is float)
+    world.push_back({mx, my});
     map.update(cloudOf({{1.53f, 0.07f, 0.3f}}), p, kCamera);
     const LocalCostmap::Memory mem = map.memory();
     ASSERT_EQ(mem.size, 194);  // 2 ceil((3 sqrt 2 + 0.5) / 0.05) + 4
