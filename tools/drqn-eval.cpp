@@ -411,8 +411,9 @@ int main(int argc, char** argv) {
                     shield_config.margin_m);
     char waypoint_text[128] = "";
     if (waypoints)
-      std::snprintf(waypoint_text, sizeof waypoint_text, " (waypoints: lookahead %g m, inflation %g m, episode map at %g m)",
-                    waypoint_config.lookahead_m, waypoint_config.inflation_m,
+      std::snprintf(waypoint_text, sizeof waypoint_text,
+                    " (waypoints: lookahead %g m, inflation %g m, unknown cost %g, episode map at %g m)",
+                    waypoint_config.lookahead_m, waypoint_config.inflation_m, waypoint_config.unknown_cost,
                     waypoint_config.fine ? base.costmap.resolution_m / base.costmap.memory_subdivision
                                          : base.costmap.resolution_m);
     char recovery_text[128] = "";

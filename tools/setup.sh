@@ -64,7 +64,7 @@ if ((run_main)); then
   # every method), with the paper's metrics.
   model=$root/data/models/drqn.bin
   echo "drqn: evaluating $(basename "$model") with waypoints, the passage tracker, recovery, the outlier rescue and the start scan on random (final curriculum level), office-like and coffee-like scenarios"
-  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --waypoint-fine --waypoint-inflation 0.225 \
+  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --waypoint-fine --waypoint-inflation 0.225 --waypoint-unknown-cost 1 \
     --tracker --tracker-clearance 0.55 --recovery --rescue 2 --scan --scenario all --episodes "${DRQN_EPISODES:-200}" \
     --json "$build_dir/eval-main.json" --quiet
   echo "metrics as JSON: $build_dir/eval-main.json (pictures: add --trajectories DIR to drqn-eval)"

@@ -189,7 +189,7 @@ void NavigatorConfig::validate() const {
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
-  if ((planner_fine || planner_inflation_m >= 0) && waypoints == Waypoints::Off)
+  if ((planner_fine || planner_inflation_m >= 0 || planner_unknown_cost >= 0) && waypoints == Waypoints::Off)
     throw NavigatorError("navigator config: planner: the planner's keys need the waypoint steering (waypoints: on or model)");
   if (tracker.enabled && waypoints == Waypoints::Off)
     throw NavigatorError("navigator config: tracker.enabled needs the waypoint steering (waypoints: on or model)");
@@ -318,13 +318,19 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     }
   }
   if (const YAML::Node pl = n["planner"]) {
-    checkKeys(pl, "planner", {"fine", "inflation"});
+    checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost"});
     if (pl["fine"]) c.planner_fine = read<bool>(pl["fine"], "planner.fine");
     if (pl["inflation"]) {
       c.planner_inflation_m = readFinite(pl["inflation"], "planner.inflation");
       if (c.planner_inflation_m < 0 || c.planner_inflation_m > 2)
         throw NavigatorError("navigator config: planner.inflation = " + num6(c.planner_inflation_m) +
                              " must be in [0, 2] m" + lineOf(pl["inflation"]));
+    }
+    if (pl["unknown_cost"]) {
+      c.planner_unknown_cost = readFinite(pl["unknown_cost"], "planner.unknown_cost");
+      if (c.planner_unknown_cost < 0 || c.planner_unknown_cost > 1e3)
+        throw NavigatorError("navigator config: planner.unknown_cost = " + num6(c.planner_unknown_cost) +
+                             " must be in [0, 1000]" + lineOf(pl["unknown_cost"]));
     }
   }
   if (const YAML::Node r = n["recovery"]) {
@@ -428,6 +434,7 @@ std::string NavigatorConfig::toYaml() const {
     << "planner:\n"
     << "  fine: " << (planner_fine ? "true" : "false") << "\n"
     << (planner_inflation_m >= 0 ? "  inflation: " + num(planner_inflation_m) + "\n" : std::string())
+    << (planner_unknown_cost >= 0 ? "  unknown_cost: " + num(planner_unknown_cost) + "\n" : std::string())
     << "recovery:\n"
     << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
     << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
@@ -491,6 +498,7 @@ struct Navigator::Impl {
       w.period_s = c.period_s;
       w.fine = c.planner_fine;
       if (c.planner_inflation_m >= 0) w.inflation_m = c.planner_inflation_m;
+      if (c.planner_unknown_cost >= 0) w.unknown_cost = c.planner_unknown_cost;
       try {
         steering.emplace(w, c.costmap);
       } catch (const nav::Error& e) {

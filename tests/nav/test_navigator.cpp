@@ -123,6 +123,7 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
   if (planner) {
     nc.planner_fine = planner->fine;
     nc.planner_inflation_m = planner->inflation_m;
+    nc.planner_unknown_cost = planner->unknown_cost;
   }
   if (scan) nc.scan = *scan;
   if (scanning_steps) *scanning_steps = 0;
@@ -315,8 +316,9 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
   EXPECT_DOUBLE_EQ(back.scan.turn_deg, 270.0);
 }
 
-// The main job's planner settings (the fine episode map, inflation 0.225 m; tracker clearance
-// 0.55 m) through the Navigator's `planner` keys: the same actions as the closed loop.
+// The main job's planner settings (the fine episode map, inflation 0.225 m, unknown cost 1;
+// tracker clearance 0.55 m) through the Navigator's `planner` keys: the same actions as the
+// closed loop.
 TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   const std::string model = tinyModel("drqn_fine", rl::drqnConfig(), 29);
   sim::EnvConfig cfg = randomFamily(0);
@@ -332,6 +334,7 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   wc.enabled = true;
   wc.fine = true;
   wc.inflation_m = 0.225;
+  wc.unknown_cost = 1.0;
   for (std::uint64_t seed : {3u, 4u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     int ref_tracked = 0;
@@ -348,12 +351,16 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {inflation: -1}}")), NavigatorError);
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {finer: true}}")), NavigatorError);
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {fine: true}}")), NavigatorError);
-  const NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load("{planner: {fine: true, inflation: 0.225}}"));
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {unknown_cost: -0.5}}")), NavigatorError);
+  const NavigatorConfig nc =
+      NavigatorConfig::fromYaml(YAML::Load("{planner: {fine: true, inflation: 0.225, unknown_cost: 1}}"));
   EXPECT_TRUE(nc.planner_fine);
   EXPECT_DOUBLE_EQ(nc.planner_inflation_m, 0.225);
+  EXPECT_DOUBLE_EQ(nc.planner_unknown_cost, 1.0);
   const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
   EXPECT_TRUE(back.planner_fine);
   EXPECT_DOUBLE_EQ(back.planner_inflation_m, 0.225);
+  EXPECT_DOUBLE_EQ(back.planner_unknown_cost, 1.0);
   EXPECT_LT(NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml())).planner_inflation_m, 0.0);
 }
 

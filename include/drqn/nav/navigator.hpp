@@ -73,7 +73,7 @@ struct CameraIntrinsics {
 ///   turn_in_place_deg: 90                # a new goal farther off the heading: turn in place first
 ///   velocity_source: odometry            # or `command`: which (v, ω) the model sees
 ///   waypoints: model                     # or `on` / `off`: steering by the waypoint planner
-///   planner:  {fine: false, inflation: 0.2}  # overrides of the planner's keys (absent: the model's)
+///   planner:  {fine: false, inflation: 0.2, unknown_cost: 0.3}  # planner overrides (absent: the model's)
 ///   recovery: {enabled: false, window: 25, progress: 0.3, steps: 15}
 ///   tracker:  {enabled: false, clearance: 0.5, horizon: 2, lookahead: 0.3, turn: 20, speed: 0.6}
 ///   scan:     {enabled: false, turn: 360}  # after reset(): turn in place once round, then to the goal
@@ -120,11 +120,13 @@ struct NavigatorConfig {
   /// keys if it has them, else the defaults), Off (`off`) never.
   enum class Waypoints { Model, On, Off };
   Waypoints waypoints = Waypoints::Model;
-  /// [planner] {fine, inflation}: overrides of the steering planner's keys (docs/waypoints.md):
-  /// fine plans on the costmap memory's grid ("The fine episode map"); inflation (m, absent or
-  /// negative here: the model's, or the default) blocks cells that near an obstacle cell.
+  /// [planner] {fine, inflation, unknown_cost}: overrides of the steering planner's keys
+  /// (docs/waypoints.md): fine plans on the costmap memory's grid ("The fine episode map");
+  /// inflation (m) blocks cells that near an obstacle cell; unknown_cost is the extra cost per
+  /// metre through UNKNOWN cells. Absent (negative here): the model's, or the defaults.
   bool planner_fine = false;
   double planner_inflation_m = -1.0;
+  double planner_unknown_cost = -1.0;
   /// [recovery] {enabled, window, progress, steps} (docs/recovery.md): while the goal distance
   /// stalls, the straight-to-goal controller (toward the waypoint when steered) drives instead
   /// of the model. Off by default.
