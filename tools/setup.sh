@@ -63,7 +63,7 @@ if ((run_main)); then
   # start (docs/scan.md), on the three scenario families, 200 episodes each (seeds 0-199, the same episodes for
   # every method), with the paper's metrics.
   model=$root/data/models/drqn.bin
-  echo "drqn: evaluating $(basename "$model") with waypoints, the passage tracker, recovery, the outlier rescue and the start scan on random (final curriculum level), office-like and coffee-like scenarios"
+  echo "drqn: evaluating $(basename "$model") with waypoints on a 0.05 m episode map, the passage tracker, recovery, the outlier rescue and the start scan on random (final curriculum level), office-like and coffee-like scenarios"
   "$build_dir/tools/drqn-eval" --model "$model" --waypoints --waypoint-fine --waypoint-inflation 0.225 --waypoint-unknown-cost 1 \
     --tracker --tracker-clearance 0.55 --recovery --rescue 2 --scan --scenario all --episodes "${DRQN_EPISODES:-200}" \
     --json "$build_dir/eval-main.json" --quiet
