@@ -229,7 +229,6 @@ int main(int argc, char** argv) {
       if (app.count("--waypoint-clearance-cost") == 0) waypoint_config.clearance_cost = trained.clearance_cost;
       if (app.count("--waypoint-blocked-cost") == 0) waypoint_config.blocked_cost = trained.blocked_cost;
       waypoint_config.world_size_m = trained.world_size_m;
-      if (waypoint_config.fine && !waypoint_config.memory) throw nav::Error("--waypoint-fine needs the episode map (memory)");
       waypoints = true;
     }
     if (!recovery_config.enabled && (app.count("--recovery-controller") + app.count("--recovery-window") +

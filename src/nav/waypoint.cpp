@@ -474,7 +474,6 @@ void WaypointSteering::steerFine(sim::Observation& observation) {
       world_[static_cast<std::size_t>(r * n + c)] = row[j];
     }
   }
-  heading_ = heading;
   planAndSteer(observation, ax - origin_i_ * res, ay - origin_j_ * res, heading, goal_x_, goal_y_);
 }
 

@@ -14,9 +14,6 @@
 namespace YAML {
 class Node;
 }
-namespace drqn::costmap {
-class LocalCostmap;
-}
 
 namespace drqn::nav {
 
