@@ -168,6 +168,12 @@ int main(int argc, char** argv) {
   app.add_option("--scan-turn", scan_config.turn_deg, "scan: rotation before the turn to the goal, degrees")
       ->capture_default_str();
   app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
+  std::vector<double> mount_values;
+  app.add_option("--mount", mount_values,
+                 "camera mount x,y,z,roll,pitch,yaw (m, degrees; pitch > 0 looks down); "
+                 "default 0,0,0.6,0,15,0 or --config's")
+      ->delimiter(',')
+      ->expected(6);
   app.add_flag("--quiet", quiet, "no progress line");
   try {
     app.parse(argc, argv);
@@ -184,6 +190,7 @@ int main(int argc, char** argv) {
       base = sim::EnvConfig::fromYaml(env_node, fs::path(config_path).parent_path().string());
     }
     if (no_noise) base.noise.enabled = false;
+    if (!mount_values.empty()) base.camera.mount = drqn::pointcloud::CameraMount::fromValues(mount_values);
     const bool rescue_given = app.count("--rescue") > 0;
     std::unique_ptr<nav::Policy> policy;
     if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
@@ -433,10 +440,17 @@ int main(int argc, char** argv) {
     char scan_text[96] = "";
     if (scan_config.enabled)
       std::snprintf(scan_text, sizeof scan_text, " (start scan: %g deg, then to the goal)", scan_config.turn_deg);
+    constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+    char camera_text[160];
+    std::snprintf(camera_text, sizeof camera_text, "camera: %dx%d, %g x %g deg, %g-%g m, %g m high, pitched %g deg down\n",
+                  base.camera.width, base.camera.height, base.camera.hfov_rad * kRadToDeg,
+                  base.camera.vfov_rad * kRadToDeg, base.camera.min_range_m, base.camera.max_range_m,
+                  base.camera.mount.z_m, base.camera.mount.pitch_rad * kRadToDeg);
     std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text << rescue_text
               << scan_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
+              << camera_text
               << nav::metricsTable(all);
     if (!fallback_lines.empty()) {
       std::cout << "steps driven by " << (tracker_config.enabled ? "the passage tracker / " : "")

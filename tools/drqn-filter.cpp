@@ -74,13 +74,7 @@ int main(int argc, char** argv) {
     Pipeline pipeline(cfg);
     Cloud cloud = loadPcd(in_path);
     if (camera_frame) {
-      CameraMount mount;
-      if (!mount_values.empty()) {
-        constexpr double d2r = 3.14159265358979323846 / 180.0;
-        mount.x_m = mount_values[0], mount.y_m = mount_values[1], mount.z_m = mount_values[2];
-        mount.roll_rad = mount_values[3] * d2r, mount.pitch_rad = mount_values[4] * d2r;
-        mount.yaw_rad = mount_values[5] * d2r;
-      }
+      const CameraMount mount = mount_values.empty() ? CameraMount{} : CameraMount::fromValues(mount_values);
       transformCloud(cloud, mount.cameraToRobot(), cloud);
     }
     Cloud out;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <string>
 
 namespace drqn::pointcloud {
 namespace {
@@ -62,6 +63,19 @@ CameraMount CameraMount::fromYaml(const YAML::Node& node) {
   if (node["roll"]) m.roll_rad = finiteValue(node, "roll", "camera mount") * kDegToRad;
   if (node["pitch"]) m.pitch_rad = finiteValue(node, "pitch", "camera mount") * kDegToRad;
   if (node["yaw"]) m.yaw_rad = finiteValue(node, "yaw", "camera mount") * kDegToRad;
+  return m;
+}
+
+CameraMount CameraMount::fromValues(const std::vector<double>& values) {
+  if (values.size() != 6)
+    throw Error("camera mount: expected 6 values x,y,z,roll,pitch,yaw, got " + std::to_string(values.size()));
+  static const char* const names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (!std::isfinite(values[k])) throw Error(std::string("camera mount: ") + names[k] + " is not finite");
+  }
+  CameraMount m;
+  m.x_m = values[0], m.y_m = values[1], m.z_m = values[2];
+  m.roll_rad = values[3] * kDegToRad, m.pitch_rad = values[4] * kDegToRad, m.yaw_rad = values[5] * kDegToRad;
   return m;
 }
 

@@ -34,6 +34,28 @@ TEST(CameraMount, FromYamlInDegrees) {
   EXPECT_THROW(CameraMount::fromYaml(YAML::Load("{height: 0.5}")), Error);
 }
 
+TEST(CameraMount, FromValuesInDegrees) {
+  const auto m = CameraMount::fromValues({0.1, -0.2, 0.5, 2, 5, 90});
+  EXPECT_DOUBLE_EQ(m.x_m, 0.1);
+  EXPECT_DOUBLE_EQ(m.y_m, -0.2);
+  EXPECT_DOUBLE_EQ(m.z_m, 0.5);
+  EXPECT_NEAR(m.roll_rad, 2 * kPi / 180, 1e-15);
+  EXPECT_NEAR(m.pitch_rad, 5 * kPi / 180, 1e-15);
+  EXPECT_NEAR(m.yaw_rad, kPi / 2, 1e-15);
+  try {
+    CameraMount::fromValues({0, 0, 0.6, 0, 15});
+    FAIL() << "five values accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("got 5"), std::string::npos) << e.what();
+  }
+  try {
+    CameraMount::fromValues({0, 0, 0.6, 0, std::nan(""), 0});
+    FAIL() << "NaN pitch accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pitch"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DepthCamera, IntrinsicsFromTheFieldOfView) {
   DepthCamera cam;  // 80 x 60, 57 x 43 degrees
   EXPECT_NEAR(cam.fx(), 40.0 / std::tan(28.5 * kPi / 180), 1e-9);

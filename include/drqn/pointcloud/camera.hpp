@@ -31,6 +31,9 @@ struct CameraMount {
   /// Reads keys x, y, z (m) and roll, pitch, yaw (degrees); absent keys keep their defaults.
   /// Throws Error naming an unknown key or a non-finite value.
   static CameraMount fromYaml(const YAML::Node& node);
+  /// From six values x, y, z (m), roll, pitch, yaw (degrees), the command lines' `--mount`.
+  /// Throws Error naming the count or the non-finite value.
+  static CameraMount fromValues(const std::vector<double>& values);
 };
 
 /// Pinhole depth camera with a valid range. Pixel (u, v), u to the right and v down, has its
