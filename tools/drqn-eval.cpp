@@ -415,11 +415,13 @@ int main(int argc, char** argv) {
     if (shield && policy_name == "model")
       std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
                     shield_config.margin_m);
-    char waypoint_text[128] = "";
+    char waypoint_text[192] = "";
     if (waypoints)
       std::snprintf(waypoint_text, sizeof waypoint_text,
-                    " (waypoints: lookahead %g m, inflation %g m, unknown cost %g, episode map at %g m)",
-                    waypoint_config.lookahead_m, waypoint_config.inflation_m, waypoint_config.unknown_cost,
+                    " (waypoints: lookahead %g m, inflation %g m, clearance cost %g over %g m, unknown cost %g, "
+                    "episode map at %g m)",
+                    waypoint_config.lookahead_m, waypoint_config.inflation_m, waypoint_config.clearance_cost,
+                    waypoint_config.clearance_m, waypoint_config.unknown_cost,
                     waypoint_config.fine ? base.costmap.resolution_m / base.costmap.memory_subdivision
                                          : base.costmap.resolution_m);
     char recovery_text[128] = "";

@@ -124,6 +124,7 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
     nc.planner_fine = planner->fine;
     nc.planner_inflation_m = planner->inflation_m;
     nc.planner_unknown_cost = planner->unknown_cost;
+    nc.planner_clearance_cost = planner->clearance_cost;
   }
   if (scan) nc.scan = *scan;
   if (scanning_steps) *scanning_steps = 0;
@@ -316,13 +317,14 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
   EXPECT_DOUBLE_EQ(back.scan.turn_deg, 270.0);
 }
 
-// The main job's planner settings (the fine episode map, inflation 0.225 m, unknown cost 1;
-// tracker clearance 0.55 m) through the Navigator's `planner` keys: the same actions as the
-// closed loop.
+// The main job's planner settings (the fine episode map, inflation 0.225 m, unknown cost 1,
+// clearance cost 4; tracker clearance 0.55 m; the camera pitched 5 degrees down) through the
+// Navigator's `planner` keys and camera mount: the same actions as the closed loop.
 TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   const std::string model = tinyModel("drqn_fine", rl::drqnConfig(), 29);
   sim::EnvConfig cfg = randomFamily(0);
   cfg.scenario.family = sim::Family::Coffee;
+  cfg.camera.mount.pitch_rad = 5.0 * 3.14159265358979323846 / 180.0;
   nav::RecoveryConfig rc;
   rc.enabled = true;
   nav::TrackerConfig tc;
@@ -335,7 +337,8 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   wc.fine = true;
   wc.inflation_m = 0.225;
   wc.unknown_cost = 1.0;
-  for (std::uint64_t seed : {3u, 4u}) {
+  wc.clearance_cost = 4.0;
+  for (std::uint64_t seed : {3u, 5u, 6u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     int ref_tracked = 0;
     const Episode ref = closedLoop(cfg, model, seed, 120, nullptr, true, &rc, nullptr, &tc, &ref_tracked, &sc, &wc);
@@ -352,16 +355,22 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {finer: true}}")), NavigatorError);
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {fine: true}}")), NavigatorError);
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {unknown_cost: -0.5}}")), NavigatorError);
-  const NavigatorConfig nc =
-      NavigatorConfig::fromYaml(YAML::Load("{planner: {fine: true, inflation: 0.225, unknown_cost: 1}}"));
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {clearance_cost: -1}}")), NavigatorError);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {clearance_cost: 4}}")), NavigatorError);
+  const NavigatorConfig nc = NavigatorConfig::fromYaml(
+      YAML::Load("{planner: {fine: true, inflation: 0.225, unknown_cost: 1, clearance_cost: 4}}"));
   EXPECT_TRUE(nc.planner_fine);
   EXPECT_DOUBLE_EQ(nc.planner_inflation_m, 0.225);
   EXPECT_DOUBLE_EQ(nc.planner_unknown_cost, 1.0);
+  EXPECT_DOUBLE_EQ(nc.planner_clearance_cost, 4.0);
   const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
   EXPECT_TRUE(back.planner_fine);
   EXPECT_DOUBLE_EQ(back.planner_inflation_m, 0.225);
   EXPECT_DOUBLE_EQ(back.planner_unknown_cost, 1.0);
-  EXPECT_LT(NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml())).planner_inflation_m, 0.0);
+  EXPECT_DOUBLE_EQ(back.planner_clearance_cost, 4.0);
+  const NavigatorConfig defaults = NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml()));
+  EXPECT_LT(defaults.planner_inflation_m, 0.0);
+  EXPECT_LT(defaults.planner_clearance_cost, 0.0);
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {
