@@ -131,6 +131,10 @@ int main(int argc, char** argv) {
                "waypoints: plan on the newest costmap alone instead of the episode's map");
   app.add_flag("--waypoint-fine", waypoint_config.fine,
                "waypoints: keep the episode map at the costmap memory's resolution (0.05 m), copied one to one");
+  app.add_option("--waypoint-start-shadow", waypoint_config.start_shadow_m,
+                 "waypoints (with --waypoint-fine): plan the unseen cells out to M m from the start as obstacles along "
+                 "bearings whose next 1.2 m were never seen (rays stopped nearer than the camera's minimum range M); 0 off")
+      ->check(CLI::NonNegativeNumber);
   nav::TrackerConfig tracker_config;
   bool no_tracker = false;
   app.add_flag("--tracker", tracker_config.enabled,
@@ -415,15 +419,19 @@ int main(int argc, char** argv) {
     if (shield && policy_name == "model")
       std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
                     shield_config.margin_m);
-    char waypoint_text[192] = "";
+    char shadow_text[48] = "";
+    if (waypoint_config.start_shadow_m > 0)
+      std::snprintf(shadow_text, sizeof shadow_text, ", start shadow %g m", waypoint_config.start_shadow_m);
+    char waypoint_text[224] = "";
     if (waypoints)
       std::snprintf(waypoint_text, sizeof waypoint_text,
                     " (waypoints: lookahead %g m, inflation %g m, clearance cost %g over %g m, unknown cost %g, "
-                    "episode map at %g m)",
+                    "episode map at %g m%s)",
                     waypoint_config.lookahead_m, waypoint_config.inflation_m, waypoint_config.clearance_cost,
                     waypoint_config.clearance_m, waypoint_config.unknown_cost,
                     waypoint_config.fine ? base.costmap.resolution_m / base.costmap.memory_subdivision
-                                         : base.costmap.resolution_m);
+                                         : base.costmap.resolution_m,
+                    shadow_text);
     char recovery_text[128] = "";
     if (recovery_config.enabled)
       std::snprintf(recovery_text, sizeof recovery_text, " (recovery: %s after %d steps without %g m of progress, %d steps)",

@@ -189,7 +189,8 @@ void NavigatorConfig::validate() const {
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
-  if ((planner_fine || planner_inflation_m >= 0 || planner_unknown_cost >= 0 || planner_clearance_cost >= 0) &&
+  if ((planner_fine || planner_inflation_m >= 0 || planner_unknown_cost >= 0 || planner_clearance_cost >= 0 ||
+       planner_start_shadow_m > 0) &&
       waypoints == Waypoints::Off)
     throw NavigatorError("navigator config: planner: the planner's keys need the waypoint steering (waypoints: on or model)");
   if (tracker.enabled && waypoints == Waypoints::Off)
@@ -319,7 +320,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     }
   }
   if (const YAML::Node pl = n["planner"]) {
-    checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost", "clearance_cost"});
+    checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost", "clearance_cost", "start_shadow"});
     if (pl["fine"]) c.planner_fine = read<bool>(pl["fine"], "planner.fine");
     if (pl["inflation"]) {
       c.planner_inflation_m = readFinite(pl["inflation"], "planner.inflation");
@@ -338,6 +339,12 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
       if (c.planner_clearance_cost < 0 || c.planner_clearance_cost > 1e3)
         throw NavigatorError("navigator config: planner.clearance_cost = " + num6(c.planner_clearance_cost) +
                              " must be in [0, 1000]" + lineOf(pl["clearance_cost"]));
+    }
+    if (pl["start_shadow"]) {
+      c.planner_start_shadow_m = readFinite(pl["start_shadow"], "planner.start_shadow");
+      if (c.planner_start_shadow_m < 0 || c.planner_start_shadow_m > 5)
+        throw NavigatorError("navigator config: planner.start_shadow = " + num6(c.planner_start_shadow_m) +
+                             " must be in [0, 5] m" + lineOf(pl["start_shadow"]));
     }
   }
   if (const YAML::Node r = n["recovery"]) {
@@ -443,6 +450,7 @@ std::string NavigatorConfig::toYaml() const {
     << (planner_inflation_m >= 0 ? "  inflation: " + num(planner_inflation_m) + "\n" : std::string())
     << (planner_unknown_cost >= 0 ? "  unknown_cost: " + num(planner_unknown_cost) + "\n" : std::string())
     << (planner_clearance_cost >= 0 ? "  clearance_cost: " + num(planner_clearance_cost) + "\n" : std::string())
+    << (planner_start_shadow_m > 0 ? "  start_shadow: " + num(planner_start_shadow_m) + "\n" : std::string())
     << "recovery:\n"
     << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
     << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
@@ -508,6 +516,7 @@ struct Navigator::Impl {
       if (c.planner_inflation_m >= 0) w.inflation_m = c.planner_inflation_m;
       if (c.planner_unknown_cost >= 0) w.unknown_cost = c.planner_unknown_cost;
       if (c.planner_clearance_cost >= 0) w.clearance_cost = c.planner_clearance_cost;
+      w.start_shadow_m = c.planner_start_shadow_m;
       try {
         steering.emplace(w, c.costmap);
       } catch (const nav::Error& e) {

@@ -17,6 +17,7 @@ namespace {
 
 constexpr std::uint8_t kUnknown = 128;
 constexpr std::uint8_t kObstacle = 255;
+constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
@@ -37,6 +38,8 @@ void WaypointConfig::validate() const {
   check("world_size", world_size_m, 1.0, 200.0);
   check("period", period_s, 1e-3, 10.0);
   if (fine && !memory) throw Error("waypoint config: fine needs memory");
+  check("start_shadow", start_shadow_m, 0.0, 5.0);
+  if (start_shadow_m > 0 && !fine) throw Error("waypoint config: start_shadow needs fine");
 }
 
 WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
@@ -57,6 +60,7 @@ WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
       else if (key == "lookahead") c.lookahead_m = kv.second.as<double>();
       else if (key == "world_size") c.world_size_m = kv.second.as<double>();
       else if (key == "fine") c.fine = kv.second.as<bool>();
+      else if (key == "start_shadow") c.start_shadow_m = kv.second.as<double>();
       else throw Error("waypoints: unknown key '" + key + "'" + where);
     } catch (const YAML::Exception&) {
       throw Error("waypoints." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
@@ -333,7 +337,8 @@ WaypointSteering::WaypointSteering(const WaypointConfig& config, const costmap::
     : config_(config),
       local_cells_(map.cells()),
       resolution_m_(map.resolution_m),
-      planner_(config, worldCells(config, map), plannerResolution(config, map)) {}
+      planner_(config, worldCells(config, map), plannerResolution(config, map)),
+      robot_radius_m_(map.robot_radius_m) {}
 
 void WaypointSteering::setTracker(const TrackerConfig& tracker) {
   tracker.validate();
@@ -418,10 +423,39 @@ void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t
   planAndSteer(observation, px, py, heading_, 0.0, 0.0);
 }
 
+const std::uint8_t* WaypointSteering::markStartShadow() {
+  plan_map_ = world_;
+  const int n = planner_.cells();
+  const double res = planner_.resolution(), half = 0.5 * n * res;
+  auto index = [&](double x, double y) -> long {
+    const double fr = std::floor((half - x) / res), fc = std::floor((half - y) / res);
+    if (fr < 0 || fc < 0 || fr >= n || fc >= n) return -1;
+    return static_cast<long>(fr) * n + static_cast<long>(fc);
+  };
+  const double blind = config_.start_shadow_m, far = blind + 1.2, near = robot_radius_m_ + 0.05;
+  const double step = 0.5 * res;
+  constexpr int kRays = 360;
+  for (int k = 0; k < kRays; ++k) {
+    const double th = 2.0 * kPi * k / kRays, ux = std::cos(th), uy = std::sin(th);
+    bool seen = false;
+    for (double r = blind; r <= far && !seen; r += step) {
+      const long i = index(start_x_ + r * ux, start_y_ + r * uy);
+      seen = i >= 0 && world_[static_cast<std::size_t>(i)] != kUnknown;
+    }
+    if (seen) continue;
+    for (double r = near; r < blind; r += step) {
+      const long i = index(start_x_ + r * ux, start_y_ + r * uy);
+      if (i >= 0 && plan_map_[static_cast<std::size_t>(i)] == kUnknown) plan_map_[static_cast<std::size_t>(i)] = kObstacle;
+    }
+  }
+  return plan_map_.data();
+}
+
 void WaypointSteering::planAndSteer(sim::Observation& observation, double px, double py, double heading,
                                     double gx, double gy) {
-  last_ = planner_.plan(world_.data(), px, py, gx, gy);
-  track(world_.data(), px, py, heading, gx, gy);
+  const std::uint8_t* map = config_.start_shadow_m > 0 ? markStartShadow() : world_.data();
+  last_ = planner_.plan(map, px, py, gx, gy);
+  track(map, px, py, heading, gx, gy);
   if (last_.goal_reached) return;
   const double ch = std::cos(heading), sh = std::sin(heading);
   const double dx = last_.x_m - px, dy = last_.y_m - py;
@@ -458,6 +492,8 @@ void WaypointSteering::steerFine(sim::Observation& observation) {
     goal_y_ = gy - origin_j_ * res;
     anchor_ = mem.anchor;
     world_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), kUnknown);
+    start_x_ = ax - origin_i_ * res;
+    start_y_ = ay - origin_j_ * res;
     started_ = true;
   }
   // Known memory cells, one to one: global index I = origin_i + n/2 - 1 - row (the planner's
@@ -525,7 +561,6 @@ void WaypointSteering::track(const std::uint8_t* map, double px, double py, doub
   const double ch = std::cos(heading), sh = std::sin(heading), dx = tx - px, dy = ty - py;
   const double fx = ch * dx + sh * dy, fy = -sh * dx + ch * dy;
   const double bearing = std::atan2(fy, fx), dist = std::hypot(fx, fy);
-  constexpr double kPi = 3.14159265358979323846;
   double v = 0.0, w = std::clamp(bearing, -0.9, 0.9);
   if (std::fabs(bearing) <= tracker_.turn_deg * kPi / 180.0) {
     v = tracker_.speed_mps;

@@ -347,6 +347,84 @@ TEST(WaypointPolicy, FineEpisodeMapCopiesTheCostmapMemoryCellByCell) {
   EXPECT_TRUE(WaypointConfig::fromYaml(YAML::Load("{fine: true}")).fine);
 }
 
+// The start's shadow: floor seen 0.85-1.95 m away on every bearing but 60-120 degrees (rays
+// stopped by something nearer than the camera's 0.8 m): there the unseen cells from 0.3 to
+// 0.8 m are planned as obstacles, and the path to a goal on that side leaves round them.
+TEST(WaypointPolicy, StartShadowPlansTheUnseenNearSideAsObstacles) {
+  std::vector<sim::Observation> seen;
+  WaypointConfig c;
+  c.fine = true;
+  c.start_shadow_m = 0.8;
+  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
+  costmap::CostmapConfig mc;
+  mc.raytrace_clearing = false;
+  costmap::LocalCostmap map(mc);
+  const double kDeg = 3.14159265358979323846 / 180.0;
+  const sim::Pose2D start{0.0, 0.0, 0.0};
+  const double goal_x = 0.12, goal_y = 4.07;  // off the cell corners: the origin is its cell's corner
+  auto step = [&](const pointcloud::Cloud& cloud) {
+    map.update(cloud, costmap::Pose2D{0.0, 0.0, 0.0}, pointcloud::DepthCamera{});
+    sim::Observation o;
+    o.maps.assign(std::size_t{3} * kN * kN, costmap::UNKNOWN);
+    o.state = sim::observationState(start, goal_x, goal_y, sim::Velocity{});
+    p.sense(map);
+    p.act(o);
+  };
+  pointcloud::Cloud floor;
+  for (int deg = 0; deg < 360; ++deg) {
+    if (deg >= 60 && deg <= 120) continue;
+    for (double r = 0.85; r < 2.0; r += 0.05)
+      floor.push_back(pointcloud::Point(static_cast<float>(r * std::cos(deg * kDeg)),
+                                        static_cast<float>(r * std::sin(deg * kDeg)), 0.0f));
+  }
+  step(floor);
+  // Episode cells (anchor = the start, origin at the memory-cell corner below the goal).
+  const double ox = std::floor(goal_x / 0.05) * 0.05, oy = std::floor(goal_y / 0.05) * 0.05;
+  auto cell = [&](double bearing_deg, double r) {
+    const double x = r * std::cos(bearing_deg * kDeg), y = r * std::sin(bearing_deg * kDeg);
+    return static_cast<std::size_t>(std::floor((10.0 - (x - ox)) / 0.05) * 400 + std::floor((10.0 - (y - oy)) / 0.05));
+  };
+  const auto& world = p.steering().episodeMap();
+  const auto& planned = p.steering().plannedMap();
+  ASSERT_EQ(planned.size(), world.size());
+  EXPECT_EQ(world[cell(90, 0.5)], costmap::UNKNOWN) << "the episode map itself is unchanged";
+  EXPECT_EQ(planned[cell(90, 0.5)], costmap::OBSTACLE);
+  EXPECT_EQ(planned[cell(70, 0.7)], costmap::OBSTACLE);
+  EXPECT_EQ(planned[cell(90, 0.2)], costmap::UNKNOWN) << "inside the robot's radius + 0.05 m";
+  EXPECT_EQ(planned[cell(90, 1.0)], costmap::UNKNOWN) << "beyond the blind radius";
+  EXPECT_EQ(planned[cell(0, 0.5)], costmap::UNKNOWN) << "a seen bearing";
+  EXPECT_EQ(planned[cell(180, 0.5)], costmap::UNKNOWN);
+  // The path to the goal on the left leaves the start outside the shadow's bearings.
+  const auto& plan = p.steering().lastPlan();
+  ASSERT_FALSE(plan.path.empty());
+  const double sx = -ox, sy = -oy;  // the start in the planner's frame
+  bool checked = false;
+  for (const auto& q : plan.path) {
+    const double dx = q[0] - sx, dy = q[1] - sy, r = std::hypot(dx, dy);
+    if (r < 0.6 || r > 0.8) continue;
+    const double b = std::atan2(dy, dx) / kDeg;
+    EXPECT_TRUE(b < 60 || b > 120) << "path point at bearing " << b << ", " << r << " m";
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
+  // Floor seen later on 80-100 degrees lifts the shadow there, not on 60-75.
+  pointcloud::Cloud more;
+  for (int deg = 80; deg <= 100; ++deg)
+    more.push_back(pointcloud::Point(static_cast<float>(1.2 * std::cos(deg * kDeg)),
+                                     static_cast<float>(1.2 * std::sin(deg * kDeg)), 0.0f));
+  step(more);
+  EXPECT_EQ(planned[cell(90, 0.5)], costmap::UNKNOWN);
+  EXPECT_EQ(planned[cell(70, 0.7)], costmap::OBSTACLE);
+  // start_shadow needs fine; the YAML key.
+  WaypointConfig bad;
+  bad.start_shadow_m = 0.8;
+  EXPECT_THROW(bad.validate(), Error);
+  bad.fine = true;
+  bad.start_shadow_m = -1;
+  EXPECT_THROW(bad.validate(), Error);
+  EXPECT_DOUBLE_EQ(WaypointConfig::fromYaml(YAML::Load("{fine: true, start_shadow: 0.8}")).start_shadow_m, 0.8);
+}
+
 // A policy with a fixed action that may claim its fallback drove (a RecoveryPolicy's stall).
 class Fixed : public Policy {
  public:

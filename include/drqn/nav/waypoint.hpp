@@ -44,6 +44,12 @@ struct WaypointConfig {
   /// WaypointSteering::sense() before each step, with the robot's heading and position taken
   /// from the costmap's pose: no resampling. Needs memory; steering then needs sense().
   bool fine = false;  ///< [fine]
+  /// The start's shadow (with fine, after a look around on the spot): a bearing from the
+  /// episode's start along which no cell between start_shadow_m and start_shadow_m + 1.2 m was
+  /// ever seen had its rays stopped nearer than the camera's minimum range, so its UNKNOWN cells
+  /// from the robot's radius + 0.05 m out to start_shadow_m are planned as OBSTACLE. The
+  /// camera's minimum range, m (0: off).
+  double start_shadow_m = 0.0;  ///< [start_shadow]
   double period_s = 0.2;       ///< control period, for the heading integration (the robot's), s
   /// Throws Error naming the field out of its domain.
   void validate() const;
@@ -159,6 +165,9 @@ class WaypointSteering {
   /// The episode map (memory mode; empty before the first step), costmap encoding, a
   /// planner-sized square grid (at the memory's resolution with fine).
   const std::vector<std::uint8_t>& episodeMap() const { return world_; }
+  /// The map the last plan was made on: the episode map, with start_shadow its shadow's cells
+  /// as OBSTACLE.
+  const std::vector<std::uint8_t>& plannedMap() const { return config_.start_shadow_m > 0 ? plan_map_ : world_; }
 
  private:
   void remember(const std::uint8_t* local, double px, double py);
@@ -166,6 +175,7 @@ class WaypointSteering {
   void steerFine(sim::Observation& observation);
   void planAndSteer(sim::Observation& observation, double px, double py, double heading, double gx, double gy);
   void track(const std::uint8_t* map, double px, double py, double heading, double gx, double gy);
+  const std::uint8_t* markStartShadow();
 
   WaypointConfig config_;
   TrackerConfig tracker_;
@@ -183,6 +193,10 @@ class WaypointSteering {
   costmap::Pose2D anchor_;
   long origin_i_ = 0, origin_j_ = 0;
   double goal_x_ = 0.0, goal_y_ = 0.0;  // the goal in the episode map's frame
+  // start_shadow: the start in the episode map's frame, the robot's radius, the planned map.
+  double start_x_ = 0.0, start_y_ = 0.0;
+  double robot_radius_m_ = 0.25;
+  std::vector<std::uint8_t> plan_map_;
 };
 
 }  // namespace drqn::nav
