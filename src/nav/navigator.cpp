@@ -322,30 +322,19 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
   if (const YAML::Node pl = n["planner"]) {
     checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost", "clearance_cost", "start_shadow"});
     if (pl["fine"]) c.planner_fine = read<bool>(pl["fine"], "planner.fine");
-    if (pl["inflation"]) {
-      c.planner_inflation_m = readFinite(pl["inflation"], "planner.inflation");
-      if (c.planner_inflation_m < 0 || c.planner_inflation_m > 2)
-        throw NavigatorError("navigator config: planner.inflation = " + num6(c.planner_inflation_m) +
-                             " must be in [0, 2] m" + lineOf(pl["inflation"]));
-    }
-    if (pl["unknown_cost"]) {
-      c.planner_unknown_cost = readFinite(pl["unknown_cost"], "planner.unknown_cost");
-      if (c.planner_unknown_cost < 0 || c.planner_unknown_cost > 1e3)
-        throw NavigatorError("navigator config: planner.unknown_cost = " + num6(c.planner_unknown_cost) +
-                             " must be in [0, 1000]" + lineOf(pl["unknown_cost"]));
-    }
-    if (pl["clearance_cost"]) {
-      c.planner_clearance_cost = readFinite(pl["clearance_cost"], "planner.clearance_cost");
-      if (c.planner_clearance_cost < 0 || c.planner_clearance_cost > 1e3)
-        throw NavigatorError("navigator config: planner.clearance_cost = " + num6(c.planner_clearance_cost) +
-                             " must be in [0, 1000]" + lineOf(pl["clearance_cost"]));
-    }
-    if (pl["start_shadow"]) {
-      c.planner_start_shadow_m = readFinite(pl["start_shadow"], "planner.start_shadow");
-      if (c.planner_start_shadow_m < 0 || c.planner_start_shadow_m > 5)
-        throw NavigatorError("navigator config: planner.start_shadow = " + num6(c.planner_start_shadow_m) +
-                             " must be in [0, 5] m" + lineOf(pl["start_shadow"]));
-    }
+    // A number key of the planner within [lo, hi].
+    auto number = [&](const char* key, double lo, double hi, const char* unit) {
+      const std::string name = std::string("planner.") + key;
+      const double v = readFinite(pl[key], name);
+      if (v < lo || v > hi)
+        throw NavigatorError("navigator config: " + name + " = " + num6(v) + " must be in [" + num6(lo) + ", " +
+                             num6(hi) + "]" + unit + lineOf(pl[key]));
+      return v;
+    };
+    if (pl["inflation"]) c.planner_inflation_m = number("inflation", 0, 2, " m");
+    if (pl["unknown_cost"]) c.planner_unknown_cost = number("unknown_cost", 0, 1e3, "");
+    if (pl["clearance_cost"]) c.planner_clearance_cost = number("clearance_cost", 0, 1e3, "");
+    if (pl["start_shadow"]) c.planner_start_shadow_m = number("start_shadow", 0, 5, " m");
   }
   if (const YAML::Node r = n["recovery"]) {
     try {

@@ -199,12 +199,6 @@ WaypointPlan WaypointPlanner::plan(const std::uint8_t* map, double sx, double sy
     if (map[i] == kUnknown) cell_cost_[sz(i)] += static_cast<float>(config_.unknown_cost);
   }
 
-  auto cellOf = [&](double x, double y, int& r, int& c) {
-    const double fr = (half - x) / res, fc = (half - y) / res;
-    r = static_cast<int>(std::floor(fr));
-    c = static_cast<int>(std::floor(fc));
-    return r >= 0 && c >= 0 && r < n && c < n;
-  };
   int gr = 0, gc = 0;
   const bool goal_inside = cellOf(gx, gy, gr, gc);
   const int goal_cell = goal_inside ? gr * n + gc : -1;
@@ -425,15 +419,13 @@ void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t
 
 const std::uint8_t* WaypointSteering::markStartShadow() {
   plan_map_ = world_;
-  const int n = planner_.cells();
-  const double res = planner_.resolution(), half = 0.5 * n * res;
+  const std::size_t n = static_cast<std::size_t>(planner_.cells());
   auto index = [&](double x, double y) -> long {
-    const double fr = std::floor((half - x) / res), fc = std::floor((half - y) / res);
-    if (fr < 0 || fc < 0 || fr >= n || fc >= n) return -1;
-    return static_cast<long>(fr) * n + static_cast<long>(fc);
+    int r = 0, c = 0;
+    return planner_.cellOf(x, y, r, c) ? static_cast<long>(static_cast<std::size_t>(r) * n + static_cast<std::size_t>(c)) : -1;
   };
   const double blind = config_.start_shadow_m, far = blind + 1.2, near = robot_radius_m_ + 0.05;
-  const double step = 0.5 * res;
+  const double step = 0.5 * planner_.resolution();
   constexpr int kRays = 360;
   for (int k = 0; k < kRays; ++k) {
     const double th = 2.0 * kPi * k / kRays, ux = std::cos(th), uy = std::sin(th);

@@ -7,6 +7,7 @@
 #include "drqn/sim/env.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -93,6 +94,14 @@ class WaypointPlanner {
   const WaypointConfig& config() const { return config_; }
   int cells() const { return cells_; }
   double resolution() const { return resolution_m_; }
+  /// The cell (row from +x, column from +y) holding grid-frame point (x, y); false (with the
+  /// unclamped indices) when it lies outside the grid.
+  bool cellOf(double x, double y, int& row, int& col) const {
+    const double half = 0.5 * cells_ * resolution_m_;
+    row = static_cast<int>(std::floor((half - x) / resolution_m_));
+    col = static_cast<int>(std::floor((half - y) / resolution_m_));
+    return row >= 0 && col >= 0 && row < cells_ && col < cells_;
+  }
 
  private:
   WaypointConfig config_;
