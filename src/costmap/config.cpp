@@ -59,6 +59,8 @@ CostmapConfig CostmapConfig::fromYaml(const YAML::Node& node) {
       c.raytrace_clearing = scalar<bool>(v, key, "a boolean");
     } else if (key == "clearing_margin") {
       c.clearing_margin_m = number(v, key);
+    } else if (key == "clearing_height_margin") {
+      c.clearing_height_margin_m = number(v, key);
     } else if (key == "decay") {
       c.decay = scalar<bool>(v, key, "a boolean");
     } else if (key == "decay_time") {

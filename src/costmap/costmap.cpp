@@ -212,10 +212,11 @@ struct LocalCostmap::Impl {
 
   // Clearing by one cell crossed by a ray at heights [z0, z1].
   void clearCell(std::size_t k, float z0, float z1) {
+    const float height_margin = static_cast<float>(cfg.clearing_height_margin_m);
     std::uint8_t& s = state[k];
     if (s != kObstacle) {
       s = kFree;
-    } else if (z1 >= band_lo[k] && z0 <= band_hi[k]) {
+    } else if (z1 >= band_lo[k] + height_margin && z0 <= band_hi[k] - height_margin) {
       s = kFree;  // the ray passed where the obstacle was
     }
   }
@@ -369,6 +370,8 @@ void CostmapConfig::validate() const {
     fail("memory_subdivision", memory_subdivision, "must be in [1, 8]");
   if (!std::isfinite(clearing_margin_m) || clearing_margin_m < 0)
     fail("clearing_margin_m", clearing_margin_m, "must be finite and >= 0");
+  if (!std::isfinite(clearing_height_margin_m) || clearing_height_margin_m < 0)
+    fail("clearing_height_margin_m", clearing_height_margin_m, "must be finite and >= 0");
   if (!std::isfinite(decay_time_s) || decay_time_s <= 0)
     fail("decay_time_s", decay_time_s, "must be finite and > 0");
 }

@@ -426,7 +426,8 @@ std::string NavigatorConfig::toYaml() const {
     << "\n  slice_max_height: " << num(costmap.slice_max_height_m)
     << "\n  robot_radius: " << num(costmap.robot_radius_m) << "\n  memory_subdivision: " << costmap.memory_subdivision
     << "\n  raytrace_clearing: " << (costmap.raytrace_clearing ? "true" : "false")
-    << "\n  clearing_margin: " << num(costmap.clearing_margin_m) << "\n  decay: " << (costmap.decay ? "true" : "false")
+    << "\n  clearing_margin: " << num(costmap.clearing_margin_m)
+    << "\n  clearing_height_margin: " << num(costmap.clearing_height_margin_m) << "\n  decay: " << (costmap.decay ? "true" : "false")
     << "\n  decay_time: " << num(costmap.decay_time_s) << "\n"
     << "frame_stack: " << frame_stack << "\n"
     << "period: " << num(period_s) << "\n"

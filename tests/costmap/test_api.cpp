@@ -105,13 +105,16 @@ TEST(CostmapConfigTest, ValidateNamesTheBadField) {
   c = {};
   c.clearing_margin_m = -1;
   expectBad(c, "clearing_margin_m");
+  c = {};
+  c.clearing_height_margin_m = -0.01;
+  expectBad(c, "clearing_height_margin_m");
 }
 
 TEST(CostmapConfigTest, FromYaml) {
   const auto c = CostmapConfig::fromYaml(YAML::Load(
       "{size: 4.0, resolution: 0.05, floor_height: 0.04, max_height: 1.2, robot_radius: 0.3,"
       " memory_subdivision: 3, raytrace_clearing: false, clearing_margin: 0.1, decay: true,"
-      " decay_time: 3}"));
+      " decay_time: 3, clearing_height_margin: 0.02}"));
   EXPECT_DOUBLE_EQ(c.size_m, 4.0);
   EXPECT_DOUBLE_EQ(c.resolution_m, 0.05);
   EXPECT_DOUBLE_EQ(c.floor_height_m, 0.04);
@@ -120,6 +123,7 @@ TEST(CostmapConfigTest, FromYaml) {
   EXPECT_EQ(c.memory_subdivision, 3);
   EXPECT_FALSE(c.raytrace_clearing);
   EXPECT_DOUBLE_EQ(c.clearing_margin_m, 0.1);
+  EXPECT_DOUBLE_EQ(c.clearing_height_margin_m, 0.02);
   EXPECT_TRUE(c.decay);
   EXPECT_DOUBLE_EQ(c.decay_time_s, 3.0);
   EXPECT_EQ(c.cells(), 80);

@@ -86,6 +86,29 @@ TEST(CostmapClearing, RaysStopBeforeTheObstacleTheyHit) {
                 "?..........?"});
 }
 
+TEST(CostmapClearing, HeightMarginKeepsAStepUnderGrazingRays) {
+  // A 0.07 m step (its points' heights spread 0.06-0.08 m, like depth noise), then the floor
+  // just behind it: those rays pass 0.05-0.08 m over the step's cells.
+  const auto step = cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.06, 0.08}));
+  const auto floor = cloudOf(slab(2.25, 2.35, -0.2, 0.2, {0.0}));
+  CostmapConfig with_margin;
+  with_margin.clearing_height_margin_m = 0.02;
+  for (const double margin : {0.0, 0.02}) {
+    CostmapConfig config;
+    config.clearing_height_margin_m = margin;
+    LocalCostmap map(config);
+    map.update(step, {}, kCamera);
+    expectRegion(map, 9, 27, {"?####?"});
+    map.update(floor, {}, kCamera, 0.2);
+    expectRegion(map, 9, 28, {margin > 0 ? "####" : "...."});
+  }
+  // A box that moved away is still cleared: the rays pass through the middle of its heights.
+  LocalCostmap map(with_margin);
+  map.update(cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.1, 0.2, 0.3, 0.4, 0.5})), {}, kCamera);
+  map.update(cloudOf(slab(2.4, 2.9, -0.4, 0.4, {0.0})), {}, kCamera, 0.2);
+  expectRegion(map, 9, 27, {"......"});
+}
+
 TEST(CostmapClearing, ClearingCanBeSwitchedOff) {
   LocalCostmap map(markOnly());
   map.update(cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.3})), {}, kCamera);

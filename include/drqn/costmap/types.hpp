@@ -55,6 +55,11 @@ struct CostmapConfig {
   /// A ray that ends on an obstacle point stops clearing this far (horizontally) before it,
   /// so that grazing rays do not eat the obstacle's own cells, m (>= 0).
   double clearing_margin_m = 0.05;
+  /// A ray clears an OBSTACLE cell only where it passes through the heights of the cell's
+  /// points shrunk by this much at both ends, m (>= 0; 0: any overlap clears). Rays grazing
+  /// just over a step or just under a table top then keep it; bands thinner than twice the
+  /// margin are never cleared by rays.
+  double clearing_height_margin_m = 0.0;
   bool decay = false;             ///< forget obstacle cells not re-marked for decay_time_s
   double decay_time_s = 10.0;     ///< age (stamp difference) after which an obstacle decays
 
@@ -64,7 +69,7 @@ struct CostmapConfig {
   void validate() const;
   /// Reads keys size, resolution, floor_height, max_height, slice_2d, slice_min_height,
   /// slice_max_height, robot_radius, memory_subdivision, raytrace_clearing, clearing_margin,
-  /// decay, decay_time (metres, seconds); absent keys keep
+  /// clearing_height_margin, decay, decay_time (metres, seconds); absent keys keep
   /// their defaults; an unknown key or a bad value throws Error naming it. Validates.
   static CostmapConfig fromYaml(const YAML::Node& node);
 };
