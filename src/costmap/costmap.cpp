@@ -216,8 +216,12 @@ struct LocalCostmap::Impl {
     std::uint8_t& s = state[k];
     if (s != kObstacle) {
       s = kFree;
-    } else if (z1 >= band_lo[k] + height_margin && z0 <= band_hi[k] - height_margin) {
-      s = kFree;  // the ray passed where the obstacle was
+    } else {
+      // The obstacle's heights, shrunk by the margin at both ends (a thin band to its middle).
+      const float mid = 0.5f * (band_lo[k] + band_hi[k]);
+      const float lo = std::min(band_lo[k] + height_margin, mid);
+      const float hi = std::max(band_hi[k] - height_margin, mid);
+      if (z1 >= lo && z0 <= hi) s = kFree;  // the ray passed where the obstacle was
     }
   }
 

@@ -87,12 +87,11 @@ TEST(CostmapClearing, RaysStopBeforeTheObstacleTheyHit) {
 }
 
 TEST(CostmapClearing, HeightMarginKeepsAStepUnderGrazingRays) {
-  // A 0.07 m step (its points' heights spread 0.06-0.08 m, like depth noise), then the floor
-  // just behind it: those rays pass 0.05-0.08 m over the step's cells.
-  const auto step = cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.06, 0.08}));
-  const auto floor = cloudOf(slab(2.25, 2.35, -0.2, 0.2, {0.0}));
-  CostmapConfig with_margin;
-  with_margin.clearing_height_margin_m = 0.02;
+  // A step one memory cell deep, its points 0.055-0.075 m high (face and top, depth noise),
+  // then the floor behind it: the rays to x = 2.325 m pass 0.071-0.084 m over the step's
+  // cell, inside its heights but above their middle (0.065 m).
+  const auto step = cloudOf(slab(2.0, 2.05, -0.2, 0.2, {0.055, 0.075}));
+  const auto floor = cloudOf(slab(2.3, 2.35, -0.2, 0.2, {0.0}));
   for (const double margin : {0.0, 0.02}) {
     CostmapConfig config;
     config.clearing_height_margin_m = margin;
@@ -102,11 +101,20 @@ TEST(CostmapClearing, HeightMarginKeepsAStepUnderGrazingRays) {
     map.update(floor, {}, kCamera, 0.2);
     expectRegion(map, 9, 28, {margin > 0 ? "####" : "...."});
   }
-  // A box that moved away is still cleared: the rays pass through the middle of its heights.
+  // With the margin a box that moved away, and a lone point (a band of one height), are
+  // still cleared by the rays that pass through them.
+  CostmapConfig with_margin;
+  with_margin.clearing_height_margin_m = 0.02;
   LocalCostmap map(with_margin);
   map.update(cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.1, 0.2, 0.3, 0.4, 0.5})), {}, kCamera);
   map.update(cloudOf(slab(2.4, 2.9, -0.4, 0.4, {0.0})), {}, kCamera, 0.2);
   expectRegion(map, 9, 27, {"......"});
+  LocalCostmap speck(with_margin);
+  // One point 0.3 m high at 2.025 m; the ray to the floor at x = 4.05 m crosses it at 0.3 m.
+  speck.update(cloudOf({{2.025f, 0.025f, 0.3f}}), {}, kCamera);
+  ASSERT_EQ(speck.at(9, 29), OBSTACLE);
+  speck.update(cloudOf({{4.05f, 0.05f, 0.0f}}), {}, kCamera, 0.2);
+  EXPECT_EQ(speck.at(9, 29), FREE);
 }
 
 TEST(CostmapClearing, ClearingCanBeSwitchedOff) {

@@ -56,9 +56,9 @@ struct CostmapConfig {
   /// so that grazing rays do not eat the obstacle's own cells, m (>= 0).
   double clearing_margin_m = 0.05;
   /// A ray clears an OBSTACLE cell only where it passes through the heights of the cell's
-  /// points shrunk by this much at both ends, m (>= 0; 0: any overlap clears). Rays grazing
-  /// just over a step or just under a table top then keep it; bands thinner than twice the
-  /// margin are never cleared by rays.
+  /// points shrunk by this much at both ends (a band thinner than twice this: its middle
+  /// height), m (>= 0; 0: any overlap clears). Rays grazing just over a step or just under a
+  /// table top, within the depth noise of its points, then keep it.
   double clearing_height_margin_m = 0.0;
   bool decay = false;             ///< forget obstacle cells not re-marked for decay_time_s
   double decay_time_s = 10.0;     ///< age (stamp difference) after which an obstacle decays
