@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -135,6 +136,9 @@ int main(int argc, char** argv) {
                  "waypoints (with --waypoint-fine): plan the unseen cells out to M m from the start as obstacles along "
                  "bearings whose next 1.2 m were never seen (rays stopped nearer than the camera's minimum range M); 0 off")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--waypoint-unknown-edge", waypoint_config.unknown_edge_m,
+                 "waypoints: plan the unseen cells within M m of an obstacle as obstacles (its unseen side); 0 off")
+      ->check(CLI::NonNegativeNumber);
   nav::TrackerConfig tracker_config;
   bool no_tracker = false;
   app.add_flag("--tracker", tracker_config.enabled,
@@ -172,6 +176,16 @@ int main(int argc, char** argv) {
   app.add_option("--scan-turn", scan_config.turn_deg, "scan: rotation before the turn to the goal, degrees")
       ->capture_default_str();
   app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
+  double clearing_height_margin = 0.0;
+  app.add_option("--clearing-height-margin", clearing_height_margin,
+                 "costmap: a ray clears an obstacle cell only through its points' heights shrunk by this "
+                 "much at both ends, m (docs/costmap.md); default 0 or --config's")
+      ->check(CLI::NonNegativeNumber);
+  double floor_clearing_margin = 0.0;
+  app.add_option("--floor-clearing-margin", floor_clearing_margin,
+                 "costmap: a ray to a floor point clears no obstacle cell within this distance of its end, m "
+                 "(docs/costmap.md); default 0 or --config's")
+      ->check(CLI::NonNegativeNumber);
   std::vector<double> mount_values;
   app.add_option("--mount", mount_values,
                  "camera mount x,y,z,roll,pitch,yaw (m, degrees; pitch > 0 looks down); "
@@ -195,6 +209,8 @@ int main(int argc, char** argv) {
     }
     if (no_noise) base.noise.enabled = false;
     if (!mount_values.empty()) base.camera.mount = drqn::pointcloud::CameraMount::fromValues(mount_values);
+    if (app.count("--clearing-height-margin") > 0) base.costmap.clearing_height_margin_m = clearing_height_margin;
+    if (app.count("--floor-clearing-margin") > 0) base.costmap.floor_clearing_margin_m = floor_clearing_margin;
     const bool rescue_given = app.count("--rescue") > 0;
     std::unique_ptr<nav::Policy> policy;
     if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
@@ -419,9 +435,13 @@ int main(int argc, char** argv) {
     if (shield && policy_name == "model")
       std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
                     shield_config.margin_m);
-    char shadow_text[48] = "";
+    char shadow_text[80] = "";
     if (waypoint_config.start_shadow_m > 0)
       std::snprintf(shadow_text, sizeof shadow_text, ", start shadow %g m", waypoint_config.start_shadow_m);
+    if (waypoint_config.unknown_edge_m > 0) {
+      const std::size_t used = std::strlen(shadow_text);
+      std::snprintf(shadow_text + used, sizeof shadow_text - used, ", unknown edge %g m", waypoint_config.unknown_edge_m);
+    }
     char waypoint_text[224] = "";
     if (waypoints)
       std::snprintf(waypoint_text, sizeof waypoint_text,
@@ -456,11 +476,15 @@ int main(int argc, char** argv) {
                   base.camera.width, base.camera.height, base.camera.hfov_rad * kRadToDeg,
                   base.camera.vfov_rad * kRadToDeg, base.camera.min_range_m, base.camera.max_range_m,
                   base.camera.mount.z_m, base.camera.mount.pitch_rad * kRadToDeg);
+    char clearing_text[128] = "";
+    if (base.costmap.clearing_height_margin_m > 0 || base.costmap.floor_clearing_margin_m > 0)
+      std::snprintf(clearing_text, sizeof clearing_text, "costmap: clearing height margin %g m, floor clearing margin %g m\n",
+                    base.costmap.clearing_height_margin_m, base.costmap.floor_clearing_margin_m);
     std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text << rescue_text
               << scan_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
-              << camera_text
+              << camera_text << clearing_text
               << nav::metricsTable(all);
     if (!fallback_lines.empty()) {
       std::cout << "steps driven by " << (tracker_config.enabled ? "the passage tracker / " : "")

@@ -40,6 +40,8 @@ void WaypointConfig::validate() const {
   if (fine && !memory) throw Error("waypoint config: fine needs memory");
   check("start_shadow", start_shadow_m, 0.0, 5.0);
   if (start_shadow_m > 0 && !fine) throw Error("waypoint config: start_shadow needs fine");
+  check("unknown_edge", unknown_edge_m, 0.0, 1.0);
+  if (unknown_edge_m > 0 && !memory) throw Error("waypoint config: unknown_edge needs memory");
 }
 
 WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
@@ -61,6 +63,7 @@ WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
       else if (key == "world_size") c.world_size_m = kv.second.as<double>();
       else if (key == "fine") c.fine = kv.second.as<bool>();
       else if (key == "start_shadow") c.start_shadow_m = kv.second.as<double>();
+      else if (key == "unknown_edge") c.unknown_edge_m = kv.second.as<double>();
       else throw Error("waypoints: unknown key '" + key + "'" + where);
     } catch (const YAML::Exception&) {
       throw Error("waypoints." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
@@ -417,8 +420,35 @@ void WaypointSteering::steerAt(sim::Observation& observation, const std::uint8_t
   planAndSteer(observation, px, py, heading_, 0.0, 0.0);
 }
 
-const std::uint8_t* WaypointSteering::markStartShadow() {
+const std::uint8_t* WaypointSteering::plannedMapNow() {
+  if (!editsMap()) return world_.data();
   plan_map_ = world_;
+  if (config_.start_shadow_m > 0) markStartShadow();
+  if (config_.unknown_edge_m > 0) markUnknownEdges();
+  return plan_map_.data();
+}
+
+void WaypointSteering::markUnknownEdges() {
+  const int n = planner_.cells();
+  const int k = static_cast<int>(std::floor(config_.unknown_edge_m / planner_.resolution()));
+  std::vector<std::array<int, 2>> offsets;
+  for (int dr = -k; dr <= k; ++dr)
+    for (int dc = -k; dc <= k; ++dc)
+      if ((dr || dc) && planner_.resolution() * std::hypot(dr, dc) <= config_.unknown_edge_m) offsets.push_back({dr, dc});
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      if (world_[static_cast<std::size_t>(r) * n + c] != kObstacle) continue;
+      for (const auto& o : offsets) {
+        const int rr = r + o[0], cc = c + o[1];
+        if (rr < 0 || cc < 0 || rr >= n || cc >= n) continue;
+        const std::size_t i = static_cast<std::size_t>(rr) * n + cc;
+        if (world_[i] == kUnknown) plan_map_[i] = kObstacle;
+      }
+    }
+  }
+}
+
+void WaypointSteering::markStartShadow() {
   const std::size_t n = static_cast<std::size_t>(planner_.cells());
   auto index = [&](double x, double y) -> long {
     int r = 0, c = 0;
@@ -440,12 +470,11 @@ const std::uint8_t* WaypointSteering::markStartShadow() {
       if (i >= 0 && plan_map_[static_cast<std::size_t>(i)] == kUnknown) plan_map_[static_cast<std::size_t>(i)] = kObstacle;
     }
   }
-  return plan_map_.data();
 }
 
 void WaypointSteering::planAndSteer(sim::Observation& observation, double px, double py, double heading,
                                     double gx, double gy) {
-  const std::uint8_t* map = config_.start_shadow_m > 0 ? markStartShadow() : world_.data();
+  const std::uint8_t* map = plannedMapNow();
   last_ = planner_.plan(map, px, py, gx, gy);
   track(map, px, py, heading, gx, gy);
   if (last_.goal_reached) return;

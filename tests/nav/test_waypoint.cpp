@@ -425,6 +425,53 @@ TEST(WaypointPolicy, StartShadowPlansTheUnseenNearSideAsObstacles) {
   EXPECT_DOUBLE_EQ(WaypointConfig::fromYaml(YAML::Load("{fine: true, start_shadow: 0.8}")).start_shadow_m, 0.8);
 }
 
+TEST(WaypointPolicy, UnknownEdgePlansTheUnseenSideOfAnObstacleAsObstacle) {
+  std::vector<sim::Observation> seen;
+  WaypointConfig c;
+  c.fine = true;
+  c.unknown_edge_m = 0.15;
+  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
+  costmap::CostmapConfig mc;
+  mc.raytrace_clearing = false;
+  costmap::LocalCostmap map(mc);
+  const double goal_x = 0.12, goal_y = 4.07;
+  // A box's face 2.0-2.1 m ahead, y in [-0.2, 0.2); the floor seen only in front of it.
+  pointcloud::Cloud cloud;
+  for (double x = 2.025; x < 2.1; x += 0.05)
+    for (double y = -0.175; y < 0.2; y += 0.05) cloud.push_back(pointcloud::Point(float(x), float(y), 0.3f));
+  for (double x = 1.025; x < 1.95; x += 0.05)
+    for (double y = -0.475; y < 0.5; y += 0.05) cloud.push_back(pointcloud::Point(float(x), float(y), 0.0f));
+  map.update(cloud, costmap::Pose2D{0.0, 0.0, 0.0}, pointcloud::DepthCamera{});
+  sim::Observation o;
+  o.maps.assign(std::size_t{3} * kN * kN, costmap::UNKNOWN);
+  o.state = sim::observationState(sim::Pose2D{}, goal_x, goal_y, sim::Velocity{});
+  p.sense(map);
+  p.act(o);
+  const double ox = std::floor(goal_x / 0.05) * 0.05, oy = std::floor(goal_y / 0.05) * 0.05;
+  auto cell = [&](double x, double y) {
+    return static_cast<std::size_t>(std::floor((10.0 - (x - ox)) / 0.05) * 400 + std::floor((10.0 - (y - oy)) / 0.05));
+  };
+  const auto& world = p.steering().episodeMap();
+  const auto& planned = p.steering().plannedMap();
+  ASSERT_EQ(planned.size(), world.size());
+  EXPECT_EQ(world[cell(2.125, 0.025)], costmap::UNKNOWN) << "the episode map itself is unchanged";
+  EXPECT_EQ(planned[cell(2.125, 0.025)], costmap::OBSTACLE) << "0.05 m behind the face";
+  EXPECT_EQ(planned[cell(2.025, 0.225)], costmap::OBSTACLE) << "0.05 m beside it";
+  EXPECT_EQ(planned[cell(2.175, 0.275)], costmap::OBSTACLE) << "0.14 m off its corner";
+  EXPECT_EQ(planned[cell(2.325, 0.025)], costmap::UNKNOWN) << "0.25 m behind it";
+  EXPECT_EQ(planned[cell(1.925, 0.025)], costmap::FREE) << "seen floor stays free";
+  EXPECT_EQ(planned[cell(2.025, 0.025)], costmap::OBSTACLE);
+  EXPECT_EQ(planned[cell(0.025, 0.025)], world[cell(0.025, 0.025)]) << "far from obstacles: unchanged";
+  // The key, its range, and memory.
+  EXPECT_DOUBLE_EQ(WaypointConfig::fromYaml(YAML::Load("{unknown_edge: 0.1}")).unknown_edge_m, 0.1);
+  WaypointConfig bad;
+  bad.unknown_edge_m = -0.1;
+  EXPECT_THROW(bad.validate(), Error);
+  bad.unknown_edge_m = 0.1;
+  bad.memory = false;
+  EXPECT_THROW(bad.validate(), Error);
+}
+
 // A policy with a fixed action that may claim its fallback drove (a RecoveryPolicy's stall).
 class Fixed : public Policy {
  public:

@@ -51,6 +51,10 @@ struct WaypointConfig {
   /// from the robot's radius + 0.05 m out to start_shadow_m are planned as OBSTACLE. The
   /// camera's minimum range, m (0: off).
   double start_shadow_m = 0.0;  ///< [start_shadow]
+  /// An obstacle's unseen side: UNKNOWN cells within this distance of an OBSTACLE cell of the
+  /// episode map are planned as OBSTACLE (the obstacle is taken to go on where it was not
+  /// seen), m (0: off; needs memory).
+  double unknown_edge_m = 0.0;  ///< [unknown_edge]
   double period_s = 0.2;       ///< control period, for the heading integration (the robot's), s
   /// Throws Error naming the field out of its domain.
   void validate() const;
@@ -175,8 +179,8 @@ class WaypointSteering {
   /// planner-sized square grid (at the memory's resolution with fine).
   const std::vector<std::uint8_t>& episodeMap() const { return world_; }
   /// The map the last plan was made on: the episode map, with start_shadow its shadow's cells
-  /// as OBSTACLE.
-  const std::vector<std::uint8_t>& plannedMap() const { return config_.start_shadow_m > 0 ? plan_map_ : world_; }
+  /// and with unknown_edge the unseen cells at obstacles' edges as OBSTACLE.
+  const std::vector<std::uint8_t>& plannedMap() const { return editsMap() ? plan_map_ : world_; }
 
  private:
   void remember(const std::uint8_t* local, double px, double py);
@@ -184,7 +188,10 @@ class WaypointSteering {
   void steerFine(sim::Observation& observation);
   void planAndSteer(sim::Observation& observation, double px, double py, double heading, double gx, double gy);
   void track(const std::uint8_t* map, double px, double py, double heading, double gx, double gy);
-  const std::uint8_t* markStartShadow();
+  bool editsMap() const { return config_.start_shadow_m > 0 || config_.unknown_edge_m > 0; }
+  const std::uint8_t* plannedMapNow();
+  void markStartShadow();
+  void markUnknownEdges();
 
   WaypointConfig config_;
   TrackerConfig tracker_;
