@@ -181,11 +181,6 @@ int main(int argc, char** argv) {
                  "costmap: a ray clears an obstacle cell only through its points' heights shrunk by this "
                  "much at both ends, m (docs/costmap.md); default 0 or --config's")
       ->check(CLI::NonNegativeNumber);
-  double floor_clearing_margin = 0.0;
-  app.add_option("--floor-clearing-margin", floor_clearing_margin,
-                 "costmap: a ray to a floor point clears no obstacle cell within this distance of its end, m "
-                 "(docs/costmap.md); default 0 or --config's")
-      ->check(CLI::NonNegativeNumber);
   std::vector<double> mount_values;
   app.add_option("--mount", mount_values,
                  "camera mount x,y,z,roll,pitch,yaw (m, degrees; pitch > 0 looks down); "
@@ -210,7 +205,6 @@ int main(int argc, char** argv) {
     if (no_noise) base.noise.enabled = false;
     if (!mount_values.empty()) base.camera.mount = drqn::pointcloud::CameraMount::fromValues(mount_values);
     if (app.count("--clearing-height-margin") > 0) base.costmap.clearing_height_margin_m = clearing_height_margin;
-    if (app.count("--floor-clearing-margin") > 0) base.costmap.floor_clearing_margin_m = floor_clearing_margin;
     const bool rescue_given = app.count("--rescue") > 0;
     std::unique_ptr<nav::Policy> policy;
     if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
@@ -476,10 +470,10 @@ int main(int argc, char** argv) {
                   base.camera.width, base.camera.height, base.camera.hfov_rad * kRadToDeg,
                   base.camera.vfov_rad * kRadToDeg, base.camera.min_range_m, base.camera.max_range_m,
                   base.camera.mount.z_m, base.camera.mount.pitch_rad * kRadToDeg);
-    char clearing_text[128] = "";
-    if (base.costmap.clearing_height_margin_m > 0 || base.costmap.floor_clearing_margin_m > 0)
-      std::snprintf(clearing_text, sizeof clearing_text, "costmap: clearing height margin %g m, floor clearing margin %g m\n",
-                    base.costmap.clearing_height_margin_m, base.costmap.floor_clearing_margin_m);
+    char clearing_text[96] = "";
+    if (base.costmap.clearing_height_margin_m > 0)
+      std::snprintf(clearing_text, sizeof clearing_text, "costmap: clearing height margin %g m\n",
+                    base.costmap.clearing_height_margin_m);
     std::cout << "policy: " << policy_text << shield_text << waypoint_text << tracker_text << recovery_text << rescue_text
               << scan_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"

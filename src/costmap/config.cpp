@@ -61,8 +61,6 @@ CostmapConfig CostmapConfig::fromYaml(const YAML::Node& node) {
       c.clearing_margin_m = number(v, key);
     } else if (key == "clearing_height_margin") {
       c.clearing_height_margin_m = number(v, key);
-    } else if (key == "floor_clearing_margin") {
-      c.floor_clearing_margin_m = number(v, key);
     } else if (key == "decay") {
       c.decay = scalar<bool>(v, key, "a boolean");
     } else if (key == "decay_time") {

@@ -254,14 +254,6 @@ struct LocalCostmap::Impl {
         end_cell = memIndex(p.x(), p.y());
       }
       if (!(t1 > t0)) continue;
-      // A floor ray keeps the OBSTACLE cells it crosses within floor_clearing_margin_m of its
-      // end: from u_keep on along the clipped segment.
-      double u_keep = 2.0;
-      if (floor_point && cfg.floor_clearing_margin_m > 0) {
-        const double len = std::hypot(p.x() - o.x(), p.y() - o.y());
-        const double t_keep = len > cfg.floor_clearing_margin_m ? 1.0 - cfg.floor_clearing_margin_m / len : 0.0;
-        u_keep = (t_keep - t0) / (t1 - t0);
-      }
       const Eigen::Vector3d a = o + t0 * (p - o);
       const Eigen::Vector3d b = o + t1 * (p - o);
       double aax, aay, bax, bay;
@@ -274,7 +266,6 @@ struct LocalCostmap::Impl {
         if (i < 0 || i >= m || j < 0 || j >= m) return;
         const long k = i * m + j;
         if (k == end_cell) return;
-        if (u1 > u_keep && state[static_cast<std::size_t>(k)] == kObstacle) return;
         const double z0 = za + u0 * (zb - za), z1 = za + u1 * (zb - za);
         clearCell(static_cast<std::size_t>(k), static_cast<float>(std::min(z0, z1)),
                   static_cast<float>(std::max(z0, z1)));
@@ -383,8 +374,6 @@ void CostmapConfig::validate() const {
     fail("memory_subdivision", memory_subdivision, "must be in [1, 8]");
   if (!std::isfinite(clearing_margin_m) || clearing_margin_m < 0)
     fail("clearing_margin_m", clearing_margin_m, "must be finite and >= 0");
-  if (!std::isfinite(floor_clearing_margin_m) || floor_clearing_margin_m < 0)
-    fail("floor_clearing_margin_m", floor_clearing_margin_m, "must be finite and >= 0");
   if (!std::isfinite(clearing_height_margin_m) || clearing_height_margin_m < 0)
     fail("clearing_height_margin_m", clearing_height_margin_m, "must be finite and >= 0");
   if (!std::isfinite(decay_time_s) || decay_time_s <= 0)

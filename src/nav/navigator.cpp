@@ -427,8 +427,7 @@ std::string NavigatorConfig::toYaml() const {
     << "\n  robot_radius: " << num(costmap.robot_radius_m) << "\n  memory_subdivision: " << costmap.memory_subdivision
     << "\n  raytrace_clearing: " << (costmap.raytrace_clearing ? "true" : "false")
     << "\n  clearing_margin: " << num(costmap.clearing_margin_m)
-    << "\n  clearing_height_margin: " << num(costmap.clearing_height_margin_m)
-    << "\n  floor_clearing_margin: " << num(costmap.floor_clearing_margin_m) << "\n  decay: " << (costmap.decay ? "true" : "false")
+    << "\n  clearing_height_margin: " << num(costmap.clearing_height_margin_m) << "\n  decay: " << (costmap.decay ? "true" : "false")
     << "\n  decay_time: " << num(costmap.decay_time_s) << "\n"
     << "frame_stack: " << frame_stack << "\n"
     << "period: " << num(period_s) << "\n"

@@ -117,29 +117,6 @@ TEST(CostmapClearing, HeightMarginKeepsAStepUnderGrazingRays) {
   EXPECT_EQ(speck.at(9, 29), FREE);
 }
 
-TEST(CostmapClearing, FloorMarginKeepsAStepFromItsOwnLowPoints) {
-  // A 0.05 m step: its top points straddle the floor height, 0.053 m (OBSTACLE) one frame and
-  // 0.047 m (floor) the next. Their rays end in the step's own cells.
-  const auto top = slab(2.0, 2.1, -0.2, 0.2, {0.053});
-  const auto low = slab(2.0, 2.1, -0.2, 0.2, {0.047});
-  for (const double margin : {0.0, 0.1}) {
-    CostmapConfig config;
-    config.floor_clearing_margin_m = margin;
-    LocalCostmap map(config);
-    map.update(cloudOf(top), {}, kCamera);
-    expectRegion(map, 9, 27, {"?####?"});
-    map.update(cloudOf(low), {}, kCamera, 0.2);
-    expectRegion(map, 9, 28, {margin > 0 ? "####" : "...."});
-  }
-  CostmapConfig with_margin;
-  with_margin.floor_clearing_margin_m = 0.1;
-  // A box that moved away is still cleared by the rays to the floor beyond it.
-  LocalCostmap map(with_margin);
-  map.update(cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.1, 0.2, 0.3, 0.4, 0.5})), {}, kCamera);
-  map.update(cloudOf(slab(2.4, 2.9, -0.4, 0.4, {0.0})), {}, kCamera, 0.2);
-  expectRegion(map, 9, 27, {"......"});
-}
-
 TEST(CostmapClearing, ClearingCanBeSwitchedOff) {
   LocalCostmap map(markOnly());
   map.update(cloudOf(slab(2.0, 2.1, -0.2, 0.2, {0.3})), {}, kCamera);

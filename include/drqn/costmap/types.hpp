@@ -60,10 +60,6 @@ struct CostmapConfig {
   /// height), m (>= 0; 0: any overlap clears). Rays grazing just over a step or just under a
   /// table top, within the depth noise of its points, then keep it.
   double clearing_height_margin_m = 0.0;
-  /// A ray that ends on a floor point clears no OBSTACLE cell within this horizontal distance
-  /// of its end, m (>= 0; 0: it clears up to its end). Keeps a step whose top is near
-  /// floor_height_m from being erased by its own points that fall below it.
-  double floor_clearing_margin_m = 0.0;
   bool decay = false;             ///< forget obstacle cells not re-marked for decay_time_s
   double decay_time_s = 10.0;     ///< age (stamp difference) after which an obstacle decays
 
@@ -73,8 +69,8 @@ struct CostmapConfig {
   void validate() const;
   /// Reads keys size, resolution, floor_height, max_height, slice_2d, slice_min_height,
   /// slice_max_height, robot_radius, memory_subdivision, raytrace_clearing, clearing_margin,
-  /// clearing_height_margin, floor_clearing_margin, decay, decay_time (metres, seconds);
-  /// absent keys keep their defaults; an unknown key or a bad value throws Error naming it. Validates.
+  /// clearing_height_margin, decay, decay_time (metres, seconds); absent keys keep their
+  /// defaults; an unknown key or a bad value throws Error naming it. Validates.
   static CostmapConfig fromYaml(const YAML::Node& node);
 };
 
