@@ -190,7 +190,7 @@ void NavigatorConfig::validate() const {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
   if ((planner_fine || planner_inflation_m >= 0 || planner_unknown_cost >= 0 || planner_clearance_cost >= 0 ||
-       planner_start_shadow_m > 0) &&
+       planner_start_shadow_m > 0 || planner_unknown_edge_m > 0) &&
       waypoints == Waypoints::Off)
     throw NavigatorError("navigator config: planner: the planner's keys need the waypoint steering (waypoints: on or model)");
   if (tracker.enabled && waypoints == Waypoints::Off)
@@ -320,7 +320,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     }
   }
   if (const YAML::Node pl = n["planner"]) {
-    checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost", "clearance_cost", "start_shadow"});
+    checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost", "clearance_cost", "start_shadow", "unknown_edge"});
     if (pl["fine"]) c.planner_fine = read<bool>(pl["fine"], "planner.fine");
     // A number key of the planner within [lo, hi].
     auto number = [&](const char* key, double lo, double hi, const char* unit) {
@@ -335,6 +335,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     if (pl["unknown_cost"]) c.planner_unknown_cost = number("unknown_cost", 0, 1e3, "");
     if (pl["clearance_cost"]) c.planner_clearance_cost = number("clearance_cost", 0, 1e3, "");
     if (pl["start_shadow"]) c.planner_start_shadow_m = number("start_shadow", 0, 5, " m");
+    if (pl["unknown_edge"]) c.planner_unknown_edge_m = number("unknown_edge", 0, 1, " m");
   }
   if (const YAML::Node r = n["recovery"]) {
     try {
@@ -441,6 +442,7 @@ std::string NavigatorConfig::toYaml() const {
     << (planner_unknown_cost >= 0 ? "  unknown_cost: " + num(planner_unknown_cost) + "\n" : std::string())
     << (planner_clearance_cost >= 0 ? "  clearance_cost: " + num(planner_clearance_cost) + "\n" : std::string())
     << (planner_start_shadow_m > 0 ? "  start_shadow: " + num(planner_start_shadow_m) + "\n" : std::string())
+    << (planner_unknown_edge_m > 0 ? "  unknown_edge: " + num(planner_unknown_edge_m) + "\n" : std::string())
     << "recovery:\n"
     << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
     << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
@@ -507,6 +509,7 @@ struct Navigator::Impl {
       if (c.planner_unknown_cost >= 0) w.unknown_cost = c.planner_unknown_cost;
       if (c.planner_clearance_cost >= 0) w.clearance_cost = c.planner_clearance_cost;
       w.start_shadow_m = c.planner_start_shadow_m;
+      w.unknown_edge_m = c.planner_unknown_edge_m;
       try {
         steering.emplace(w, c.costmap);
       } catch (const nav::Error& e) {

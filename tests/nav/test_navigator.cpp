@@ -126,6 +126,7 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
     nc.planner_unknown_cost = planner->unknown_cost;
     nc.planner_clearance_cost = planner->clearance_cost;
     nc.planner_start_shadow_m = planner->start_shadow_m;
+    nc.planner_unknown_edge_m = planner->unknown_edge_m;
   }
   if (scan) nc.scan = *scan;
   if (scanning_steps) *scanning_steps = 0;
@@ -339,6 +340,8 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   wc.inflation_m = 0.225;
   wc.unknown_cost = 1.0;
   wc.clearance_cost = 4.0;
+  wc.start_shadow_m = 0.8;
+  wc.unknown_edge_m = 0.15;
   for (std::uint64_t seed : {3u, 5u, 6u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     int ref_tracked = 0;
@@ -359,9 +362,11 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {clearance_cost: -1}}")), NavigatorError);
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {clearance_cost: 4}}")), NavigatorError);
   EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {start_shadow: -0.8}}")), NavigatorError);
-  const NavigatorConfig nc = NavigatorConfig::fromYaml(
-      YAML::Load("{planner: {fine: true, inflation: 0.225, unknown_cost: 1, clearance_cost: 4, start_shadow: 0.8}}"));
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {unknown_edge: 1.5}}")), NavigatorError);
+  const NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load(
+      "{planner: {fine: true, inflation: 0.225, unknown_cost: 1, clearance_cost: 4, start_shadow: 0.8, unknown_edge: 0.15}}"));
   EXPECT_DOUBLE_EQ(nc.planner_start_shadow_m, 0.8);
+  EXPECT_DOUBLE_EQ(nc.planner_unknown_edge_m, 0.15);
   EXPECT_TRUE(nc.planner_fine);
   EXPECT_DOUBLE_EQ(nc.planner_inflation_m, 0.225);
   EXPECT_DOUBLE_EQ(nc.planner_unknown_cost, 1.0);
@@ -372,10 +377,12 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
   EXPECT_DOUBLE_EQ(back.planner_unknown_cost, 1.0);
   EXPECT_DOUBLE_EQ(back.planner_clearance_cost, 4.0);
   EXPECT_DOUBLE_EQ(back.planner_start_shadow_m, 0.8);
+  EXPECT_DOUBLE_EQ(back.planner_unknown_edge_m, 0.15);
   const NavigatorConfig defaults = NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml()));
   EXPECT_LT(defaults.planner_inflation_m, 0.0);
   EXPECT_LT(defaults.planner_clearance_cost, 0.0);
   EXPECT_EQ(defaults.planner_start_shadow_m, 0.0);
+  EXPECT_EQ(defaults.planner_unknown_edge_m, 0.0);
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

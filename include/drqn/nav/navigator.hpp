@@ -120,18 +120,20 @@ struct NavigatorConfig {
   /// keys if it has them, else the defaults), Off (`off`) never.
   enum class Waypoints { Model, On, Off };
   Waypoints waypoints = Waypoints::Model;
-  /// [planner] {fine, inflation, unknown_cost, clearance_cost, start_shadow}: overrides of the
-  /// steering planner's keys (docs/waypoints.md): fine plans on the costmap memory's grid ("The
-  /// fine episode map"); inflation (m) blocks cells that near an obstacle cell; unknown_cost is
+  /// [planner] {fine, inflation, unknown_cost, clearance_cost, start_shadow, unknown_edge}:
+  /// overrides of the steering planner's keys (docs/waypoints.md): fine plans on the costmap
+  /// memory's grid ("The fine episode map"); inflation (m) blocks cells that near an obstacle cell; unknown_cost is
   /// the extra cost per metre through UNKNOWN cells; clearance_cost the extra cost per metre at
   /// the inflation's edge; start_shadow (m, with fine) plans the unseen cells near the start
-  /// behind which nothing was seen as obstacles ("The start's shadow"). Absent (negative here):
-  /// the model's, or the defaults (start_shadow: off).
+  /// behind which nothing was seen as obstacles ("The start's shadow"); unknown_edge (m) plans
+  /// the unseen cells that near an obstacle as obstacles ("An obstacle's unseen side"). Absent
+  /// (negative here): the model's, or the defaults (start_shadow, unknown_edge: off).
   bool planner_fine = false;
   double planner_inflation_m = -1.0;
   double planner_unknown_cost = -1.0;
   double planner_clearance_cost = -1.0;
   double planner_start_shadow_m = 0.0;
+  double planner_unknown_edge_m = 0.0;
   /// [recovery] {enabled, window, progress, steps} (docs/recovery.md): while the goal distance
   /// stalls, the straight-to-goal controller (toward the waypoint when steered) drives instead
   /// of the model. Off by default.
