@@ -347,18 +347,28 @@ TEST(WaypointPolicy, FineEpisodeMapCopiesTheCostmapMemoryCellByCell) {
   EXPECT_TRUE(WaypointConfig::fromYaml(YAML::Load("{fine: true}")).fine);
 }
 
+// A recording policy steered on the fine episode map with the keys of `c`.
+WaypointPolicy finePolicy(WaypointConfig c, std::vector<sim::Observation>* seen) {
+  c.fine = true;
+  return WaypointPolicy(std::make_unique<Recorder>(seen), c, costmap::CostmapConfig{});
+}
+
+// A costmap that only marks (no raytrace clearing): unseen cells stay UNKNOWN.
+costmap::CostmapConfig markOnlyCostmap() {
+  costmap::CostmapConfig mc;
+  mc.raytrace_clearing = false;
+  return mc;
+}
+
 // The start's shadow: floor seen 0.85-1.95 m away on every bearing but 60-120 degrees (rays
 // stopped by something nearer than the camera's 0.8 m): there the unseen cells from 0.3 to
 // 0.8 m are planned as obstacles, and the path to a goal on that side leaves round them.
 TEST(WaypointPolicy, StartShadowPlansTheUnseenNearSideAsObstacles) {
   std::vector<sim::Observation> seen;
   WaypointConfig c;
-  c.fine = true;
   c.start_shadow_m = 0.8;
-  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
-  costmap::CostmapConfig mc;
-  mc.raytrace_clearing = false;
-  costmap::LocalCostmap map(mc);
+  WaypointPolicy p = finePolicy(c, &seen);
+  costmap::LocalCostmap map(markOnlyCostmap());
   const double kDeg = 3.14159265358979323846 / 180.0;
   const sim::Pose2D start{0.0, 0.0, 0.0};
   const double goal_x = 0.12, goal_y = 4.07;  // off the cell corners: the origin is its cell's corner
@@ -428,12 +438,9 @@ TEST(WaypointPolicy, StartShadowPlansTheUnseenNearSideAsObstacles) {
 TEST(WaypointPolicy, UnknownEdgePlansTheUnseenSideOfAnObstacleAsObstacle) {
   std::vector<sim::Observation> seen;
   WaypointConfig c;
-  c.fine = true;
   c.unknown_edge_m = 0.15;
-  WaypointPolicy p(std::make_unique<Recorder>(&seen), c, costmap::CostmapConfig{});
-  costmap::CostmapConfig mc;
-  mc.raytrace_clearing = false;
-  costmap::LocalCostmap map(mc);
+  WaypointPolicy p = finePolicy(c, &seen);
+  costmap::LocalCostmap map(markOnlyCostmap());
   const double goal_x = 0.12, goal_y = 4.07;
   // A box's face 2.0-2.1 m ahead, y in [-0.2, 0.2); the floor seen only in front of it.
   pointcloud::Cloud cloud;
