@@ -436,7 +436,7 @@ int main(int argc, char** argv) {
       const std::size_t used = std::strlen(shadow_text);
       std::snprintf(shadow_text + used, sizeof shadow_text - used, ", unknown edge %g m", waypoint_config.unknown_edge_m);
     }
-    char waypoint_text[224] = "";
+    char waypoint_text[320] = "";
     if (waypoints)
       std::snprintf(waypoint_text, sizeof waypoint_text,
                     " (waypoints: lookahead %g m, inflation %g m, clearance cost %g over %g m, unknown cost %g, "
