@@ -13,7 +13,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -429,12 +428,15 @@ int main(int argc, char** argv) {
     if (shield && policy_name == "model")
       std::snprintf(shield_text, sizeof shield_text, " (shielded: horizon %g s, margin %g m)", shield_config.horizon_s,
                     shield_config.margin_m);
-    char shadow_text[80] = "";
-    if (waypoint_config.start_shadow_m > 0)
-      std::snprintf(shadow_text, sizeof shadow_text, ", start shadow %g m", waypoint_config.start_shadow_m);
+    std::string map_edits;  // the planned map's edits
+    char edit[48];
+    if (waypoint_config.start_shadow_m > 0) {
+      std::snprintf(edit, sizeof edit, ", start shadow %g m", waypoint_config.start_shadow_m);
+      map_edits += edit;
+    }
     if (waypoint_config.unknown_edge_m > 0) {
-      const std::size_t used = std::strlen(shadow_text);
-      std::snprintf(shadow_text + used, sizeof shadow_text - used, ", unknown edge %g m", waypoint_config.unknown_edge_m);
+      std::snprintf(edit, sizeof edit, ", unknown edge %g m", waypoint_config.unknown_edge_m);
+      map_edits += edit;
     }
     char waypoint_text[320] = "";
     if (waypoints)
@@ -445,7 +447,7 @@ int main(int argc, char** argv) {
                     waypoint_config.clearance_m, waypoint_config.unknown_cost,
                     waypoint_config.fine ? base.costmap.resolution_m / base.costmap.memory_subdivision
                                          : base.costmap.resolution_m,
-                    shadow_text);
+                    map_edits.c_str());
     char recovery_text[128] = "";
     if (recovery_config.enabled)
       std::snprintf(recovery_text, sizeof recovery_text, " (recovery: %s after %d steps without %g m of progress, %d steps)",

@@ -335,7 +335,14 @@ WaypointSteering::WaypointSteering(const WaypointConfig& config, const costmap::
       local_cells_(map.cells()),
       resolution_m_(map.resolution_m),
       planner_(config, worldCells(config, map), plannerResolution(config, map)),
-      robot_radius_m_(map.robot_radius_m) {}
+      robot_radius_m_(map.robot_radius_m) {
+  // unknown_edge: the cell offsets within its distance.
+  const int k = static_cast<int>(std::floor(config_.unknown_edge_m / planner_.resolution()));
+  for (int dr = -k; dr <= k; ++dr)
+    for (int dc = -k; dc <= k; ++dc)
+      if ((dr || dc) && planner_.resolution() * std::hypot(dr, dc) <= config_.unknown_edge_m)
+        edge_offsets_.push_back({dr, dc});
+}
 
 void WaypointSteering::setTracker(const TrackerConfig& tracker) {
   tracker.validate();
@@ -430,15 +437,10 @@ const std::uint8_t* WaypointSteering::plannedMapNow() {
 
 void WaypointSteering::markUnknownEdges() {
   const int n = planner_.cells();
-  const int k = static_cast<int>(std::floor(config_.unknown_edge_m / planner_.resolution()));
-  std::vector<std::array<int, 2>> offsets;
-  for (int dr = -k; dr <= k; ++dr)
-    for (int dc = -k; dc <= k; ++dc)
-      if ((dr || dc) && planner_.resolution() * std::hypot(dr, dc) <= config_.unknown_edge_m) offsets.push_back({dr, dc});
   for (int r = 0; r < n; ++r) {
     for (int c = 0; c < n; ++c) {
       if (world_[static_cast<std::size_t>(r) * n + c] != kObstacle) continue;
-      for (const auto& o : offsets) {
+      for (const auto& o : edge_offsets_) {
         const int rr = r + o[0], cc = c + o[1];
         if (rr < 0 || cc < 0 || rr >= n || cc >= n) continue;
         const std::size_t i = static_cast<std::size_t>(rr) * n + cc;

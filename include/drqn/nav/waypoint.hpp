@@ -213,6 +213,7 @@ class WaypointSteering {
   double start_x_ = 0.0, start_y_ = 0.0;
   double robot_radius_m_ = 0.25;
   std::vector<std::uint8_t> plan_map_;
+  std::vector<std::array<int, 2>> edge_offsets_;  // unknown_edge: cell offsets within its distance
 };
 
 }  // namespace drqn::nav
