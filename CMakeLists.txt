@@ -104,5 +104,5 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/drqnConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/drqnConfig.cmake ${PROJECT_BINARY_DIR}/drqnConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drqn)
-install(DIRECTORY data/configs data/scenarios data/models
+install(DIRECTORY data/configs data/controllers data/scenarios data/models
         DESTINATION ${CMAKE_INSTALL_DATADIR}/drqn OPTIONAL)

@@ -1,7 +1,9 @@
 // drqn-eval: evaluates a trained model (or a built-in policy) on seeded episodes of the
 // random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
+#include "drqn/nav/controller.hpp"
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/keys.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/nav/scan.hpp"
 #include "drqn/nav/waypoint.hpp"
@@ -16,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 namespace {
@@ -61,23 +64,29 @@ int main(int argc, char** argv) {
                "successful episodes) and AAVC (average angular velocity change)."};
   app.set_version_flag("--version", DRQN_VERSION_STRING);
   std::string model_path, policy_name = "model", config_path, json_path, traj_dir, dwa_config_path,
-      failures_path;
-  std::vector<std::string> scenarios;
-  int episodes = 200, threads = 2, level = -1, max_successes = 5, rescue = 0;
+      failures_path, controller_name = "model";
+  std::vector<std::string> scenarios, assignments;
+  int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool no_noise = false, quiet = false, shield = false, no_shield = false, waypoints = false, no_waypoints = false;
-  nav::ShieldConfig shield_config;
-  nav::WaypointConfig waypoint_config;
-  nav::RecoveryConfig recovery_config;
-  std::string recovery_policy = "dwa";
-  bool recovery_shield = false;
+  bool quiet = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
       ->check(CLI::IsMember({"model", "greedy", "dwa"}))
       ->capture_default_str();
+  app.add_option("--controller", controller_name,
+                 "what sits between the policy and the wheels (docs/controller.md): none (the policy alone), "
+                 "hybrid (planner, tracker, recovery, start scan), FILE.yaml, or model (what the model's "
+                 "metadata records; none for the built-in policies)")
+      ->capture_default_str();
+  app.add_option("--set", assignments,
+                 "override one key: a controller key (planner.inflation=0.25) or, with env., an environment "
+                 "key (env.camera.mount.pitch=10, env.pipeline.rescue_neighbors=0, env.noise.enabled=false); "
+                 "repeatable")
+      ->take_all();
   app.add_option("--dwa-config", dwa_config_path,
-                 "DWA parameters (YAML map, or a 'dwa:' map in the file; docs/training.md); default: built-in");
+                 "DWA parameters (YAML map, or a 'dwa:' map in the file; docs/training.md) for --policy dwa and the "
+                 "DWA recovery; default: built-in");
   app.add_option("--scenario", scenarios, "random | office | coffee | all | FILE.yaml (repeatable)")
       ->required();
   app.add_option("--episodes", episodes, "episodes per scenario")->check(CLI::PositiveNumber)
@@ -85,13 +94,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the first episode")->capture_default_str();
   app.add_option("--level", level, "random family's curriculum level (default: the final one)");
   app.add_option("--config", config_path, "environment YAML (the 'env' map of a training config, "
-                 "or a file holding one); default: DESIGN.md's values, with the model's costmap "
-                 "sensing (2D slice) from its metadata");
+                 "or a file holding one); default: docs/design.md's values, with the sensing the "
+                 "model's metadata records");
   app.add_option("--threads", threads, "worker threads")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--rescue", rescue,
-                 "outlier filter: keep a voxel it drops when N voxels lie within 0.075 m (docs/pointcloud.md, "
-                 "the radius rescue; 0 off); default: the model's metadata, or --config's pipeline")
-      ->check(CLI::NonNegativeNumber);
   app.add_option("--json", json_path, "write the metrics as JSON here");
   app.add_option("--failures", failures_path,
                  "write one CSV row per failed episode: outcome, the obstacle hit, its part, what the "
@@ -99,93 +104,6 @@ int main(int argc, char** argv) {
   app.add_option("--trajectories", traj_dir, "write top views of the first successes and every failure here");
   app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
       ->capture_default_str();
-  app.add_flag("--shield", shield, "act through the action shield: the best action whose next motion keeps clear "
-               "of the costmap's obstacles (docs/shield.md)");
-  app.add_flag("--no-shield", no_shield, "act without the shield even if the model was trained with one");
-  app.add_option("--shield-horizon", shield_config.horizon_s, "shield: seconds each action is checked ahead")
-      ->capture_default_str();
-  app.add_option("--shield-margin", shield_config.margin_m, "shield: clearance added to the robot radius, m")
-      ->capture_default_str();
-  app.add_flag("--waypoints", waypoints, "steer the policy toward waypoints of a grid planner on its own costmap "
-               "(docs/waypoints.md)");
-  app.add_flag("--no-waypoints", no_waypoints, "steer toward the goal even if the model was trained with waypoints");
-  app.add_option("--waypoint-lookahead", waypoint_config.lookahead_m, "waypoints: distance along the path, m")
-      ->capture_default_str();
-  app.add_option("--waypoint-unknown-cost", waypoint_config.unknown_cost,
-                 "waypoints: extra cost per metre through UNKNOWN cells")
-      ->capture_default_str();
-  app.add_option("--waypoint-inflation", waypoint_config.inflation_m,
-                 "waypoints: cells nearer than this to an obstacle are blocked, m")
-      ->capture_default_str();
-  app.add_option("--waypoint-clearance", waypoint_config.clearance_m,
-                 "waypoints: width of the band beyond the inflation where a path pays the clearance cost, m")
-      ->capture_default_str();
-  app.add_option("--waypoint-clearance-cost", waypoint_config.clearance_cost,
-                 "waypoints: extra cost per metre at the inflation's edge, falling to 0 across the band")
-      ->capture_default_str();
-  app.add_option("--waypoint-blocked-cost", waypoint_config.blocked_cost,
-                 "waypoints: extra cost per metre through an obstacle cell or its inflation")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_flag("--waypoint-no-memory", [&](std::int64_t) { waypoint_config.memory = false; },
-               "waypoints: plan on the newest costmap alone instead of the episode's map");
-  app.add_flag("--waypoint-fine", waypoint_config.fine,
-               "waypoints: keep the episode map at the costmap memory's resolution (0.05 m), copied one to one");
-  app.add_option("--waypoint-start-shadow", waypoint_config.start_shadow_m,
-                 "waypoints (with --waypoint-fine): plan the unseen cells out to M m from the start as obstacles along "
-                 "bearings whose next 1.2 m were never seen (rays stopped nearer than the camera's minimum range M); 0 off")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--waypoint-unknown-edge", waypoint_config.unknown_edge_m,
-                 "waypoints: plan the unseen cells within M m of an obstacle as obstacles (its unseen side); 0 off")
-      ->check(CLI::NonNegativeNumber);
-  nav::TrackerConfig tracker_config;
-  bool no_tracker = false;
-  app.add_flag("--tracker", tracker_config.enabled,
-               "waypoints: a path tracker drives through narrow passages of the planner's path (docs/waypoints.md)");
-  app.add_flag("--no-tracker", no_tracker, "no passage tracker even if the model was trained with one");
-  app.add_option("--tracker-clearance", tracker_config.clearance_m,
-                 "tracker: a path point this near an obstacle is narrow, m")
-      ->capture_default_str();
-  app.add_option("--tracker-horizon", tracker_config.horizon_m, "tracker: path length checked ahead, m")
-      ->capture_default_str();
-  app.add_option("--tracker-lookahead", tracker_config.lookahead_m, "tracker: path length to the tracked point, m")
-      ->capture_default_str();
-  app.add_option("--tracker-turn", tracker_config.turn_deg, "tracker: heading error above which it turns in place, degrees")
-      ->capture_default_str();
-  app.add_option("--tracker-speed", tracker_config.speed_mps, "tracker: forward speed, m/s (0.2, 0.4 or 0.6)")
-      ->capture_default_str();
-  app.add_flag("--recovery", recovery_config.enabled,
-               "hand the wheel to a fallback controller while the goal distance stalls (docs/recovery.md)");
-  app.add_option("--recovery-controller", recovery_policy, "recovery: the fallback controller (DWA with its defaults, or straight to the goal)")
-      ->check(CLI::IsMember({"greedy", "dwa"}))
-      ->capture_default_str();
-  app.add_flag("--recovery-shield", recovery_shield,
-               "recovery: the controller also drives when the action shield vetoes the policy's action "
-               "(--shield-horizon, --shield-margin)");
-  app.add_option("--recovery-window", recovery_config.window_steps,
-                 "recovery: steps over which the goal distance must fall by --recovery-progress")
-      ->capture_default_str();
-  app.add_option("--recovery-progress", recovery_config.progress_m, "recovery: progress expected per window, m")
-      ->capture_default_str();
-  app.add_option("--recovery-steps", recovery_config.fallback_steps, "recovery: steps the fallback drives once stuck")
-      ->capture_default_str();
-  nav::ScanConfig scan_config;
-  app.add_flag("--scan", scan_config.enabled,
-               "turn in place once round at the start, then to the goal, before the policy drives (docs/scan.md)");
-  app.add_option("--scan-turn", scan_config.turn_deg, "scan: rotation before the turn to the goal, degrees")
-      ->capture_default_str();
-  app.add_flag("--no-noise", no_noise, "switch the depth-camera noise off");
-  double clearing_height_margin = 0.0;
-  app.add_option("--clearing-height-margin", clearing_height_margin,
-                 "costmap: a ray clears an obstacle cell only through its points' heights shrunk by this "
-                 "much at both ends, m (docs/costmap.md); default 0 or --config's")
-      ->check(CLI::NonNegativeNumber);
-  std::vector<double> mount_values;
-  app.add_option("--mount", mount_values,
-                 "camera mount x,y,z,roll,pitch,yaw (m, degrees; pitch > 0 looks down); "
-                 "default 0,0,0.6,0,15,0 or --config's")
-      ->delimiter(',')
-      ->expected(6);
   app.add_flag("--quiet", quiet, "no progress line");
   try {
     app.parse(argc, argv);
@@ -194,105 +112,96 @@ int main(int argc, char** argv) {
   }
 
   try {
-    sim::EnvConfig base;
-    if (!config_path.empty()) {
-      if (!fs::exists(config_path)) throw nav::Error(config_path + ": no such file");
-      YAML::Node root = YAML::LoadFile(config_path);
-      const YAML::Node env_node = root["env"] ? root["env"] : root;
-      base = sim::EnvConfig::fromYaml(env_node, fs::path(config_path).parent_path().string());
+    // The controller's and the environment's overrides.
+    std::vector<std::string> controller_sets;
+    YAML::Node env_sets(YAML::NodeType::Map);
+    for (const auto& a : assignments) {
+      if (a.rfind("env.", 0) == 0) {
+        const std::size_t eq = a.find('=');
+        if (eq == std::string::npos) throw nav::Error("--set '" + a + "': expected env.key=value");
+        try {
+          nav::keys::assign(env_sets, a.substr(4, eq - 4), a.substr(eq + 1));
+        } catch (const nav::keys::KeyError& e) {
+          throw nav::Error("--set " + a + ": " + e.what());
+        }
+      } else {
+        controller_sets.push_back(a);
+      }
     }
-    if (no_noise) base.noise.enabled = false;
-    if (!mount_values.empty()) base.camera.mount = drqn::pointcloud::CameraMount::fromValues(mount_values);
-    if (app.count("--clearing-height-margin") > 0) base.costmap.clearing_height_margin_m = clearing_height_margin;
-    const bool rescue_given = app.count("--rescue") > 0;
+
     std::unique_ptr<nav::Policy> policy;
-    if (shield && policy_name != "model") throw nav::Error("--shield applies to --policy model");
-    if (!dwa_config_path.empty() && policy_name != "dwa" && !(recovery_config.enabled && recovery_policy == "dwa"))
-      throw nav::Error("--dwa-config needs --policy dwa or --recovery (with its DWA controller)");
+    std::optional<nav::ModelInfo> info;
+    if (!dwa_config_path.empty() && policy_name == "model" && controller_name == "none")
+      throw nav::Error("--dwa-config needs --policy dwa or a controller with the DWA recovery");
     const nav::DwaConfig dwa = dwa_config_path.empty() ? nav::DwaConfig{} : nav::DwaConfig::load(dwa_config_path);
-    if (policy_name == "greedy") {
-      if (!model_path.empty()) throw nav::Error("--model and --policy greedy exclude each other");
-      policy = std::make_unique<nav::GreedyGoalPolicy>();
-    } else if (policy_name == "dwa") {
-      if (!model_path.empty()) throw nav::Error("--model and --policy dwa exclude each other");
-      policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
+    if (policy_name == "greedy" || policy_name == "dwa") {
+      if (!model_path.empty()) throw nav::Error("--model and --policy " + policy_name + " exclude each other");
     } else {
       if (model_path.empty()) throw nav::Error("give --model FILE (or --policy greedy)");
       auto model = std::make_unique<nav::ModelPolicy>(nav::ModelPolicy::load(model_path));
-      // A model trained on the 2D-slice costmap is evaluated on it: from its metadata, unless an
-      // environment is given (checkCompatible then refuses one that differs).
-      if (config_path.empty()) model->applySensing(base);
-      if (shield && no_shield) throw nav::Error("--shield and --no-shield exclude each other");
-      if (!shield && !no_shield && model->info().shield.enabled) {
-        shield = true;
-        if (app.count("--shield-horizon") == 0) shield_config.horizon_s = model->info().shield.horizon_s;
-        if (app.count("--shield-margin") == 0) shield_config.margin_m = model->info().shield.margin_m;
-      }
-      if (no_shield) model->setShield(std::nullopt);
-      if (shield) {
-        shield_config.enabled = true;
-        model->setShield(nav::ActionShield(shield_config, base.costmap, base.robot.body.radius_m));
-      }
+      info = model->info();
       policy = std::move(model);
     }
-    if (rescue_given) base.pipeline.rescue_neighbors = rescue;
-    const auto* model_policy = dynamic_cast<const nav::ModelPolicy*>(policy.get());
-    if (waypoints && no_waypoints) throw nav::Error("--waypoints and --no-waypoints exclude each other");
-    if (model_policy && model_policy->info().waypoints.enabled && !no_waypoints) {
-      // Trained steered by waypoints: the trained planner, unless options override its keys.
-      const nav::WaypointConfig trained = model_policy->info().waypoints;
-      if (app.count("--waypoint-lookahead") == 0) waypoint_config.lookahead_m = trained.lookahead_m;
-      if (app.count("--waypoint-unknown-cost") == 0) waypoint_config.unknown_cost = trained.unknown_cost;
-      if (app.count("--waypoint-inflation") == 0) waypoint_config.inflation_m = trained.inflation_m;
-      if (app.count("--waypoint-no-memory") == 0) waypoint_config.memory = trained.memory;
-      if (app.count("--waypoint-clearance") == 0) waypoint_config.clearance_m = trained.clearance_m;
-      if (app.count("--waypoint-clearance-cost") == 0) waypoint_config.clearance_cost = trained.clearance_cost;
-      if (app.count("--waypoint-blocked-cost") == 0) waypoint_config.blocked_cost = trained.blocked_cost;
-      waypoint_config.world_size_m = trained.world_size_m;
-      waypoints = true;
-    }
-    if (!recovery_config.enabled && (app.count("--recovery-controller") + app.count("--recovery-window") +
-                                     app.count("--recovery-progress") + app.count("--recovery-steps") +
-                                     app.count("--recovery-shield")) > 0)
-      throw nav::Error("the --recovery-* options need --recovery");
-    if (recovery_config.enabled) {
-      recovery_config.controller =
-          recovery_policy == "dwa" ? nav::RecoveryConfig::Controller::Dwa : nav::RecoveryConfig::Controller::Greedy;
-      auto recovery = std::make_unique<nav::RecoveryPolicy>(
-          std::move(policy), nav::makeRecoveryController(recovery_config, base.costmap, dwa), recovery_config);
-      if (recovery_shield) {
-        nav::ShieldConfig sc = shield_config;
-        sc.enabled = true;
-        recovery->setShield(nav::ActionShield(sc, base.costmap, base.robot.body.radius_m), base.costmap);
+
+    // The environment: --config's (or the model's sensing over the defaults), then --set env.*.
+    YAML::Node env_node;
+    std::string base_dir = ".";
+    if (!config_path.empty()) {
+      if (!fs::exists(config_path)) throw nav::Error(config_path + ": no such file");
+      if (fs::is_directory(config_path)) throw nav::Error(config_path + ": is a directory, not an environment file");
+      YAML::Node root;
+      try {
+        root = YAML::LoadFile(config_path);
+      } catch (const YAML::Exception& e) {
+        throw nav::Error(config_path + ": " + e.what());
       }
-      policy = std::move(recovery);
+      env_node = root["env"] ? root["env"] : root;
+      base_dir = fs::path(config_path).parent_path().string();
+      if (base_dir.empty()) base_dir = ".";
+    } else if (info) {
+      // A model is evaluated with the sensing it records (the 2D slice, the outlier filter).
+      env_node = YAML::Load(nav::sensingYaml(*info));
     }
-    waypoint_config.enabled = waypoints;
-    waypoint_config.period_s = base.robot.period_s;
-    if (tracker_config.enabled && no_tracker) throw nav::Error("--tracker and --no-tracker exclude each other");
-    if (model_policy && model_policy->info().tracker.enabled && waypoints && !no_tracker && !tracker_config.enabled) {
-      // Trained with the passage tracker: the trained tracker, unless options override its keys.
-      const nav::TrackerConfig trained = model_policy->info().tracker;
-      if (app.count("--tracker-clearance") == 0) tracker_config.clearance_m = trained.clearance_m;
-      if (app.count("--tracker-horizon") == 0) tracker_config.horizon_m = trained.horizon_m;
-      if (app.count("--tracker-lookahead") == 0) tracker_config.lookahead_m = trained.lookahead_m;
-      if (app.count("--tracker-turn") == 0) tracker_config.turn_deg = trained.turn_deg;
-      if (app.count("--tracker-speed") == 0) tracker_config.speed_mps = trained.speed_mps;
-      tracker_config.enabled = true;
+    sim::EnvConfig base;
+    try {
+      base = sim::EnvConfig::fromYaml(nav::keys::merge(env_node, env_sets), base_dir);
+    } catch (const std::exception& e) {
+      throw nav::Error((config_path.empty() ? std::string("environment") : config_path) + ": " + e.what());
     }
-    const std::size_t tracker_options = app.count("--tracker-clearance") + app.count("--tracker-horizon") +
-                                        app.count("--tracker-lookahead") + app.count("--tracker-turn") +
-                                        app.count("--tracker-speed");
-    if (!waypoints && (tracker_config.enabled || tracker_options > 0))
-      throw nav::Error("--tracker and the --tracker-* options need --waypoints");
-    if (!tracker_config.enabled && tracker_options > 0) throw nav::Error("the --tracker-* options need --tracker");
-    if (waypoints) {
-      auto steered = std::make_unique<nav::WaypointPolicy>(std::move(policy), waypoint_config, base.costmap);
-      steered->setTracker(tracker_config);
-      policy = std::move(steered);
+
+    // The controller: a preset, a file or the model's, then --set.
+    nav::ControllerConfig controller;
+    if (controller_name == "model") {
+      if (info) controller = info->controller;
+    } else {
+      controller = nav::ControllerConfig::load(controller_name);
     }
-    if (!scan_config.enabled && app.count("--scan-turn") > 0) throw nav::Error("--scan-turn needs --scan");
-    if (scan_config.enabled) policy = std::make_unique<nav::ScanPolicy>(std::move(policy), scan_config, base.robot.period_s);
+    for (const auto& a : controller_sets) controller.set(a);
+    if (controller.shield.enabled && policy_name != "model") throw nav::Error("controller shield.enabled needs --policy model");
+    if (!policy) {
+      if (policy_name == "greedy") policy = std::make_unique<nav::GreedyGoalPolicy>();
+      else policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
+    }
+    policy = nav::buildStack(std::move(policy), controller, base, dwa);
+    const nav::ModelPolicy* model_policy = nullptr;
+    {
+      // The model inside the stack (for the compatibility check).
+      const nav::Policy* p = policy.get();
+      while (p && !model_policy) {
+        model_policy = dynamic_cast<const nav::ModelPolicy*>(p);
+        if (const auto* s = dynamic_cast<const nav::ScanPolicy*>(p)) p = &s->inner();
+        else if (const auto* w = dynamic_cast<const nav::WaypointPolicy*>(p)) p = &w->inner();
+        else if (const auto* r = dynamic_cast<const nav::RecoveryPolicy*>(p)) p = &r->primary();
+        else break;
+      }
+    }
+    const nav::WaypointConfig& waypoint_config = controller.planner;
+    const nav::TrackerConfig& tracker_config = controller.tracker;
+    const nav::RecoveryConfig& recovery_config = controller.recovery;
+    const nav::ScanConfig& scan_config = controller.scan;
+    const nav::ShieldConfig& shield_config = controller.shield;
+    const bool waypoints = waypoint_config.enabled;
+    const bool shield = shield_config.enabled;
 
     std::vector<Target> targets;
     for (const auto& s : scenarios) {
@@ -480,6 +389,8 @@ int main(int argc, char** argv) {
               << scan_text
               << ", episodes per scenario: " << episodes << ", seeds " << seed << "…"
               << seed + static_cast<std::uint64_t>(episodes) - 1 << "\n"
+              << "controller: " << (controller_name == "model" ? (controller.any() ? "the model's (its metadata)" : "none (the model's)") : controller_name)
+              << (assignments.empty() ? "" : ", with --set") << "\n"
               << camera_text << clearing_text
               << nav::metricsTable(all);
     if (!fallback_lines.empty()) {

@@ -56,18 +56,12 @@ fi
 cmake --build "$build_dir" -j "$(nproc)" >"$log" 2>&1 || fail "build"
 
 if ((run_main)); then
-  # The main job: the DRQN model of one 2-hour drqn-train run (data/models/drqn-2h.bin, docs/training.md),
-  # steered by the waypoint planner on its own map, kept at the costmap memory's 0.05 m (docs/waypoints.md), a path tracker through the narrow passages of the planner's path
-  # (docs/waypoints.md, "Narrow passages"), DWA as the recovery controller while it stalls (docs/recovery.md),
-  # the outlier filter's radius rescue keeping thin rows of voxels (docs/pointcloud.md), a look around at the
-  # start (docs/scan.md), the camera pitched 5 degrees down instead of 15 (docs/results.md, "The camera's pitch"),
-  # the unseen cells beside the start and at obstacles' edges planned as obstacles (docs/waypoints.md),
-  # on the three scenario families, 200 episodes each (seeds 0-199, the same episodes for every method), with
-  # the paper's metrics.
+  # The main job: the DRQN model of one 2-hour drqn-train run (data/models/drqn-2h.bin, docs/training.md)
+  # in the hybrid controller (data/controllers/hybrid.yaml, docs/controller.md), on the three scenario
+  # families, 200 episodes each (seeds 0-199, the same episodes for every method), with the paper's metrics.
   model=$root/data/models/drqn-2h.bin
-  echo "drqn: evaluating $(basename "$model") with waypoints on a 0.05 m episode map, the passage tracker, recovery, the outlier rescue and the start scan, the camera pitched 5 degrees down, the unseen cells beside the start and at obstacles' edges planned as obstacles, on random (final curriculum level), office-like and coffee-like scenarios"
-  "$build_dir/tools/drqn-eval" --model "$model" --waypoints --waypoint-fine --waypoint-inflation 0.225 --waypoint-unknown-cost 1 --waypoint-clearance-cost 4 \
-    --waypoint-start-shadow 0.8 --waypoint-unknown-edge 0.15 --tracker --tracker-clearance 0.55 --recovery --rescue 2 --scan --mount 0,0,0.6,0,5,0 --scenario all --episodes "${DRQN_EPISODES:-200}" \
+  echo "drqn: evaluating $(basename "$model") in the hybrid controller (docs/controller.md) on random (final curriculum level), office-like and coffee-like scenarios"
+  "$build_dir/tools/drqn-eval" --model "$model" --controller hybrid --scenario all --episodes "${DRQN_EPISODES:-200}" \
     --json "$build_dir/eval-main.json" --quiet
   echo "metrics as JSON: $build_dir/eval-main.json (pictures: add --trajectories DIR to drqn-eval)"
 fi

@@ -183,18 +183,12 @@ void NavigatorConfig::validate() const {
     throw NavigatorError(std::string("navigator config: costmap: ") + e.what());
   }
   try {
-    recovery.validate();
-    tracker.validate();
-    scan.validate();
+    controller.validate();
   } catch (const std::exception& e) {
     throw NavigatorError(std::string("navigator config: ") + e.what());
   }
-  if ((planner_fine || planner_inflation_m >= 0 || planner_unknown_cost >= 0 || planner_clearance_cost >= 0 ||
-       planner_start_shadow_m > 0 || planner_unknown_edge_m > 0) &&
-      waypoints == Waypoints::Off)
-    throw NavigatorError("navigator config: planner: the planner's keys need the waypoint steering (waypoints: on or model)");
-  if (tracker.enabled && waypoints == Waypoints::Off)
-    throw NavigatorError("navigator config: tracker.enabled needs the waypoint steering (waypoints: on or model)");
+  if (controller.recovery.on_veto)
+    throw NavigatorError("navigator config: controller.recovery.shield: the Navigator's fallback drives on stalls only");
   for (double v : {mount.x_m, mount.y_m, mount.z_m, mount.roll_rad, mount.pitch_rad, mount.yaw_rad}) {
     if (!std::isfinite(v)) throw NavigatorError("navigator config: camera.mount: a value is not finite");
   }
@@ -224,8 +218,8 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     return c;
   }
   checkKeys(n, "", {"camera", "robot", "pipeline", "costmap", "frame_stack", "period", "goal_tolerance",
-                    "turn_in_place_deg", "velocity_source", "limits", "waypoints", "planner", "recovery", "tracker",
-                    "scan"});
+                    "turn_in_place_deg", "velocity_source", "limits", "controller", "waypoints", "planner", "recovery",
+                    "tracker", "scan"});
   if (const YAML::Node cam = n["camera"]) {
     checkKeys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range",
                               "max_range", "mount"});
@@ -307,55 +301,25 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
                            lineOf(n["velocity_source"]));
     }
   }
-  if (n["waypoints"]) {
-    const std::string s = read<std::string>(n["waypoints"], "waypoints");
-    if (s == "model") {
-      c.waypoints = Waypoints::Model;
-    } else if (s == "on") {
-      c.waypoints = Waypoints::On;
-    } else if (s == "off") {
-      c.waypoints = Waypoints::Off;
-    } else {
-      throw NavigatorError("navigator config: waypoints: '" + s + "' is not model, on or off" + lineOf(n["waypoints"]));
-    }
+  for (const char* old : {"waypoints", "planner", "recovery", "tracker", "scan"}) {
+    if (n[old])
+      throw NavigatorError(std::string("navigator config: '") + old + "'" + lineOf(n[old]) +
+                           " is part of the controller now: controller: {planner: ..., tracker: ..., recovery: ..., "
+                           "scan: ...} or a preset (controller: hybrid; docs/controller.md)");
   }
-  if (const YAML::Node pl = n["planner"]) {
-    checkKeys(pl, "planner", {"fine", "inflation", "unknown_cost", "clearance_cost", "start_shadow", "unknown_edge"});
-    if (pl["fine"]) c.planner_fine = read<bool>(pl["fine"], "planner.fine");
-    // A number key of the planner within [lo, hi].
-    auto number = [&](const char* key, double lo, double hi, const char* unit) {
-      const std::string name = std::string("planner.") + key;
-      const double v = readFinite(pl[key], name);
-      if (v < lo || v > hi)
-        throw NavigatorError("navigator config: " + name + " = " + num6(v) + " must be in [" + num6(lo) + ", " +
-                             num6(hi) + "]" + unit + lineOf(pl[key]));
-      return v;
-    };
-    if (pl["inflation"]) c.planner_inflation_m = number("inflation", 0, 2, " m");
-    if (pl["unknown_cost"]) c.planner_unknown_cost = number("unknown_cost", 0, 1e3, "");
-    if (pl["clearance_cost"]) c.planner_clearance_cost = number("clearance_cost", 0, 1e3, "");
-    if (pl["start_shadow"]) c.planner_start_shadow_m = number("start_shadow", 0, 5, " m");
-    if (pl["unknown_edge"]) c.planner_unknown_edge_m = number("unknown_edge", 0, 1, " m");
-  }
-  if (const YAML::Node r = n["recovery"]) {
+  if (const YAML::Node ctl = n["controller"]) {
     try {
-      c.recovery = nav::RecoveryConfig::fromYaml(r);
+      if (ctl.IsScalar()) {
+        const std::string name = ctl.Scalar();
+        c.controller_from_model = name == "model";
+        if (!c.controller_from_model) c.controller = nav::ControllerConfig::load(name);
+      } else {
+        c.controller_from_model = false;
+        c.controller = nav::ControllerConfig{};
+        c.controller.merge(ctl, "controller");
+      }
     } catch (const nav::Error& e) {
-      throw NavigatorError(std::string("navigator config: ") + e.what());
-    }
-  }
-  if (const YAML::Node t = n["tracker"]) {
-    try {
-      c.tracker = nav::TrackerConfig::fromYaml(t);
-    } catch (const nav::Error& e) {
-      throw NavigatorError(std::string("navigator config: ") + e.what());
-    }
-  }
-  if (const YAML::Node sc = n["scan"]) {
-    try {
-      c.scan = nav::ScanConfig::fromYaml(sc);
-    } catch (const nav::Error& e) {
-      throw NavigatorError(std::string("navigator config: ") + e.what());
+      throw NavigatorError(std::string("navigator config: ") + e.what() + lineOf(ctl));
     }
   }
   if (const YAML::Node l = n["limits"]) {
@@ -435,24 +399,7 @@ std::string NavigatorConfig::toYaml() const {
     << "goal_tolerance: " << num(goal_tolerance_m) << "\n"
     << "turn_in_place_deg: " << num(turn_in_place_rad * 180.0 / M_PI) << "\n"
     << "velocity_source: " << (velocity_source == VelocitySource::Odometry ? "odometry" : "command") << "\n"
-    << "waypoints: " << (waypoints == Waypoints::On ? "on" : waypoints == Waypoints::Off ? "off" : "model") << "\n"
-    << "planner:\n"
-    << "  fine: " << (planner_fine ? "true" : "false") << "\n"
-    << (planner_inflation_m >= 0 ? "  inflation: " + num(planner_inflation_m) + "\n" : std::string())
-    << (planner_unknown_cost >= 0 ? "  unknown_cost: " + num(planner_unknown_cost) + "\n" : std::string())
-    << (planner_clearance_cost >= 0 ? "  clearance_cost: " + num(planner_clearance_cost) + "\n" : std::string())
-    << (planner_start_shadow_m > 0 ? "  start_shadow: " + num(planner_start_shadow_m) + "\n" : std::string())
-    << (planner_unknown_edge_m > 0 ? "  unknown_edge: " + num(planner_unknown_edge_m) + "\n" : std::string())
-    << "recovery:\n"
-    << "  enabled: " << (recovery.enabled ? "true" : "false") << "\n  window: " << recovery.window_steps
-    << "\n  progress: " << num(recovery.progress_m) << "\n  steps: " << recovery.fallback_steps
-    << "\n  controller: " << nav::toString(recovery.controller) << "\n"
-    << "tracker:\n"
-    << "  enabled: " << (tracker.enabled ? "true" : "false") << "\n  clearance: " << num(tracker.clearance_m)
-    << "\n  horizon: " << num(tracker.horizon_m) << "\n  lookahead: " << num(tracker.lookahead_m)
-    << "\n  turn: " << num(tracker.turn_deg) << "\n  speed: " << num(tracker.speed_mps) << "\n"
-    << "scan:\n"
-    << "  enabled: " << (scan.enabled ? "true" : "false") << "\n  turn: " << num(scan.turn_deg) << "\n"
+    << (controller_from_model ? std::string("controller: model\n") : controller.toYaml())
     << "limits:\n"
     << "  stale_odometry: " << num(stale_odometry_s) << "\n  stale_cloud: " << num(stale_cloud_s)
     << "\n  max_frame_gap: " << num(max_frame_gap_s) << "\n  max_pose_jump: " << num(max_pose_jump_m)
@@ -478,6 +425,7 @@ const char* toString(NavStatus status) {
 struct Navigator::Impl {
   NavigatorConfig cfg;
   nav::ModelPolicy policy;
+  nav::ControllerConfig controller;  // the config's, or the model's
   sim::Perception perception;
   bool has_last = false;
   double last_stamp = 0.0, last_odom_stamp = 0.0;
@@ -496,33 +444,27 @@ struct Navigator::Impl {
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
       : cfg(c),
         policy(std::move(p)),
+        controller(c.controller_from_model ? policy.info().controller : c.controller),
         perception(c.camera(), c.pipeline, c.costmap, c.frame_stack),
-        scan(c.scan, c.period_s) {
-    const bool steer = c.waypoints == NavigatorConfig::Waypoints::On ||
-                       (c.waypoints == NavigatorConfig::Waypoints::Model && policy.info().waypoints.enabled);
-    if (steer) {
-      nav::WaypointConfig w = policy.info().waypoints;  // the model's planner keys, or the defaults
-      w.enabled = true;
-      w.period_s = c.period_s;
-      w.fine = c.planner_fine;
-      if (c.planner_inflation_m >= 0) w.inflation_m = c.planner_inflation_m;
-      if (c.planner_unknown_cost >= 0) w.unknown_cost = c.planner_unknown_cost;
-      if (c.planner_clearance_cost >= 0) w.clearance_cost = c.planner_clearance_cost;
-      w.start_shadow_m = c.planner_start_shadow_m;
-      w.unknown_edge_m = c.planner_unknown_edge_m;
-      try {
+        scan(controller.scan, c.period_s) {
+    try {
+      if (controller.planner.enabled) {
+        nav::WaypointConfig w = controller.planner;
+        w.period_s = c.period_s;
         steering.emplace(w, c.costmap);
-      } catch (const nav::Error& e) {
-        throw NavigatorError(std::string("navigator: planner: ") + e.what());
+        steering->setTracker(controller.tracker);
       }
-      steering->setTracker(c.tracker);
-    } else if (c.tracker.enabled) {
-      throw NavigatorError("navigator: tracker.enabled needs the waypoint steering, and the model was not trained "
-                           "with it (waypoints: model); set waypoints: on");
-    }
-    if (c.recovery.enabled) {
-      stall.emplace(c.recovery);
-      fallback = nav::makeRecoveryController(c.recovery, c.costmap);
+      if (controller.recovery.enabled) {
+        stall.emplace(controller.recovery);
+        fallback = nav::makeRecoveryController(controller.recovery, c.costmap);
+      }
+      if (controller.shield.enabled) {
+        policy.setShield(nav::ActionShield(controller.shield, c.costmap, c.robot_radius_m));
+      } else {
+        policy.setShield(std::nullopt);
+      }
+    } catch (const nav::Error& e) {
+      throw NavigatorError(std::string("navigator: controller: ") + e.what());
     }
   }
 

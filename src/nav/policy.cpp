@@ -1,5 +1,6 @@
 #include "drqn/nav/policy.hpp"
 
+#include "drqn/nav/keys.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/robot.hpp"
 
@@ -93,6 +94,7 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
     if (n < 0 || n > 1e6 || n != std::floor(n)) {
       throw Error("model metadata: pipeline.rescue_neighbors = '" + *get("pipeline.rescue_neighbors") + "' is not a neighbour count");
     }
+    info.rescue_known = true;
     info.rescue_neighbors = static_cast<int>(n);
     info.rescue_radius_m = number("pipeline.rescue_radius");
     if (!(info.rescue_radius_m > 0)) throw Error("model metadata: pipeline.rescue_radius must be positive");
@@ -132,7 +134,34 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
       t.validate();
     }
   }
+  info.controller.planner = info.waypoints;
+  info.controller.tracker = info.tracker;
+  info.controller.tracker.enabled = info.tracker.enabled && info.waypoints.enabled;
+  info.controller.shield = info.shield;
+  if (metadata.find("controller.") != std::string::npos) {
+    YAML::Node node(YAML::NodeType::Map);
+    bool any = false;
+    for (const auto& [key, value] : kv) {
+      if (key.rfind("controller.", 0) != 0) continue;
+      keys::assign(node, key.substr(11), value);
+      any = true;
+    }
+    if (any) info.controller.merge(node, "model metadata");
+  }
   return info;
+}
+
+std::string sensingYaml(const ModelInfo& info) {
+  if (!info.sensing_known) return "{}";
+  std::string out = "costmap: {slice_2d: " + std::string(info.slice_2d ? "true" : "false");
+  if (info.slice_2d)
+    out += ", slice_min_height: " + keys::formatNumber(info.slice_min_height_m) +
+           ", slice_max_height: " + keys::formatNumber(info.slice_max_height_m);
+  out += "}\npipeline: {sor_k: " + std::to_string(info.sor_k) + ", sor_std: " + keys::formatNumber(info.sor_std);
+  if (info.rescue_known)
+    out += ", rescue_neighbors: " + std::to_string(info.rescue_neighbors) +
+           ", rescue_radius: " + keys::formatNumber(info.rescue_radius_m);
+  return out + "}\n";
 }
 
 std::string sensingMetadata(const costmap::CostmapConfig& costmap, const pointcloud::PipelineConfig& pipeline) {
@@ -147,7 +176,7 @@ std::string sensingMetadata(const costmap::CostmapConfig& costmap, const pointcl
   }
   std::snprintf(buf, sizeof buf, "pipeline.sor_k=%d\npipeline.sor_std=%.17g\n", pipeline.sor_k, pipeline.sor_std);
   out += buf;
-  if (pipeline.rescue_neighbors > 0) {
+  {
     std::snprintf(buf, sizeof buf, "pipeline.rescue_neighbors=%d\npipeline.rescue_radius=%.17g\n", pipeline.rescue_neighbors,
                   static_cast<double>(pipeline.rescue_radius_m));
     out += buf;
@@ -242,8 +271,10 @@ void ModelPolicy::applySensing(sim::EnvConfig& env) const {
   }
   env.pipeline.sor_k = info_.sor_k;
   env.pipeline.sor_std = info_.sor_std;
-  env.pipeline.rescue_neighbors = info_.rescue_neighbors;
-  env.pipeline.rescue_radius_m = static_cast<float>(info_.rescue_radius_m);
+  if (info_.rescue_known) {
+    env.pipeline.rescue_neighbors = info_.rescue_neighbors;
+    env.pipeline.rescue_radius_m = static_cast<float>(info_.rescue_radius_m);
+  }
 }
 
 int ModelPolicy::act(const sim::Observation& observation) {

@@ -3,6 +3,8 @@
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/policy.hpp"
 
+#include "drqn/nav/keys.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -21,43 +23,7 @@ void RecoveryConfig::validate() const {
   if (fallback_steps < 1 || fallback_steps > 10000) fail("steps", fallback_steps, "must be in [1, 10000] steps");
 }
 
-RecoveryConfig RecoveryConfig::fromYaml(const YAML::Node& node) {
-  RecoveryConfig c;
-  if (!node || node.IsNull()) return c;
-  if (!node.IsMap()) throw Error("recovery config: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    try {
-      if (key == "enabled") {
-        c.enabled = kv.second.as<bool>();
-      } else if (key == "window") {
-        c.window_steps = kv.second.as<int>();
-      } else if (key == "progress") {
-        c.progress_m = kv.second.as<double>();
-      } else if (key == "steps") {
-        c.fallback_steps = kv.second.as<int>();
-      } else if (key == "controller") {
-        const auto v = kv.second.as<std::string>();
-        if (v == "dwa") {
-          c.controller = RecoveryConfig::Controller::Dwa;
-        } else if (v == "greedy") {
-          c.controller = RecoveryConfig::Controller::Greedy;
-        } else {
-          throw Error("recovery config: controller '" + v + "' is not dwa or greedy (line " +
-                      std::to_string(kv.second.Mark().line + 1) + ")");
-        }
-      } else {
-        throw Error("recovery config: unknown key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) +
-                    ")");
-      }
-    } catch (const YAML::Exception&) {
-      throw Error("recovery config: key '" + key + "' has a bad value (line " +
-                  std::to_string(kv.second.Mark().line + 1) + ")");
-    }
-  }
-  c.validate();
-  return c;
-}
+RecoveryConfig RecoveryConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, RecoveryConfig>(node, "recovery"); }
 
 const char* toString(RecoveryConfig::Controller controller) {
   return controller == RecoveryConfig::Controller::Dwa ? "dwa" : "greedy";

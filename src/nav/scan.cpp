@@ -3,6 +3,8 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
+#include "drqn/nav/keys.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -23,28 +25,7 @@ void ScanConfig::validate() const {
   }
 }
 
-ScanConfig ScanConfig::fromYaml(const YAML::Node& node) {
-  ScanConfig c;
-  if (!node || node.IsNull()) return c;
-  if (!node.IsMap()) throw Error("scan config: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    try {
-      if (key == "enabled") {
-        c.enabled = kv.second.as<bool>();
-      } else if (key == "turn") {
-        c.turn_deg = kv.second.as<double>();
-      } else {
-        throw Error("scan config: unknown key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) + ")");
-      }
-    } catch (const YAML::Exception&) {
-      throw Error("scan config: key '" + key + "' has a bad value (line " + std::to_string(kv.second.Mark().line + 1) +
-                  ")");
-    }
-  }
-  c.validate();
-  return c;
-}
+ScanConfig ScanConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, ScanConfig>(node, "scan"); }
 
 StartScan::StartScan(const ScanConfig& config, double period_s) : config_(config), period_s_(period_s) {
   config_.validate();

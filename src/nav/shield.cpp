@@ -3,6 +3,8 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
+#include "drqn/nav/keys.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -32,30 +34,7 @@ void ShieldConfig::validate() const {
   if (!std::isfinite(margin_m) || margin_m < 0 || margin_m > 1) fail("margin", margin_m, "must be in [0, 1] m");
 }
 
-ShieldConfig ShieldConfig::fromYaml(const YAML::Node& node) {
-  ShieldConfig c;
-  if (!node || node.IsNull()) return c;
-  if (!node.IsMap()) throw Error("shield config: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    try {
-      if (key == "enabled") {
-        c.enabled = kv.second.as<bool>();
-      } else if (key == "horizon") {
-        c.horizon_s = kv.second.as<double>();
-      } else if (key == "margin") {
-        c.margin_m = kv.second.as<double>();
-      } else {
-        throw Error("shield config: unknown key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) + ")");
-      }
-    } catch (const YAML::Exception&) {
-      throw Error("shield config: key '" + key + "' has a bad value (line " + std::to_string(kv.second.Mark().line + 1) +
-                  ")");
-    }
-  }
-  c.validate();
-  return c;
-}
+ShieldConfig ShieldConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, ShieldConfig>(node, "shield"); }
 
 ActionShield::ActionShield(const ShieldConfig& config, const costmap::CostmapConfig& costmap, double robot_radius_m)
     : config_(config) {

@@ -4,6 +4,8 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
+#include "drqn/nav/keys.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -44,38 +46,7 @@ void WaypointConfig::validate() const {
   if (unknown_edge_m > 0 && !memory) throw Error("waypoint config: unknown_edge needs memory");
 }
 
-WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) {
-  WaypointConfig c;
-  if (!node || node.IsNull()) return c;
-  if (!node.IsMap()) throw Error("waypoints: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    const std::string where = " (line " + std::to_string(kv.second.Mark().line + 1) + ")";
-    try {
-      if (key == "enabled") c.enabled = kv.second.as<bool>();
-      else if (key == "memory") c.memory = kv.second.as<bool>();
-      else if (key == "inflation") c.inflation_m = kv.second.as<double>();
-      else if (key == "clearance") c.clearance_m = kv.second.as<double>();
-      else if (key == "clearance_cost") c.clearance_cost = kv.second.as<double>();
-      else if (key == "unknown_cost") c.unknown_cost = kv.second.as<double>();
-      else if (key == "blocked_cost") c.blocked_cost = kv.second.as<double>();
-      else if (key == "lookahead") c.lookahead_m = kv.second.as<double>();
-      else if (key == "world_size") c.world_size_m = kv.second.as<double>();
-      else if (key == "fine") c.fine = kv.second.as<bool>();
-      else if (key == "start_shadow") c.start_shadow_m = kv.second.as<double>();
-      else if (key == "unknown_edge") c.unknown_edge_m = kv.second.as<double>();
-      else throw Error("waypoints: unknown key '" + key + "'" + where);
-    } catch (const YAML::Exception&) {
-      throw Error("waypoints." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
-    }
-  }
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    throw Error(std::string(e.what()) + " (waypoints map, line " + std::to_string(node.Mark().line + 1) + ")");
-  }
-  return c;
-}
+WaypointConfig WaypointConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, WaypointConfig>(node, "waypoints"); }
 
 void TrackerConfig::validate() const {
   auto check = [](const char* field, double v, double lo, double hi) {
@@ -98,32 +69,7 @@ void TrackerConfig::validate() const {
   }
 }
 
-TrackerConfig TrackerConfig::fromYaml(const YAML::Node& node) {
-  TrackerConfig c;
-  if (!node || node.IsNull()) return c;
-  if (!node.IsMap()) throw Error("tracker: expected a map (line " + std::to_string(node.Mark().line + 1) + ")");
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    const std::string where = " (line " + std::to_string(kv.second.Mark().line + 1) + ")";
-    try {
-      if (key == "enabled") c.enabled = kv.second.as<bool>();
-      else if (key == "clearance") c.clearance_m = kv.second.as<double>();
-      else if (key == "horizon") c.horizon_m = kv.second.as<double>();
-      else if (key == "lookahead") c.lookahead_m = kv.second.as<double>();
-      else if (key == "turn") c.turn_deg = kv.second.as<double>();
-      else if (key == "speed") c.speed_mps = kv.second.as<double>();
-      else throw Error("tracker: unknown key '" + key + "'" + where);
-    } catch (const YAML::Exception&) {
-      throw Error("tracker." + key + ": bad value '" + kv.second.as<std::string>("?") + "'" + where);
-    }
-  }
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    throw Error(std::string(e.what()) + " (line " + std::to_string(node.Mark().line + 1) + ")");
-  }
-  return c;
-}
+TrackerConfig TrackerConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, TrackerConfig>(node, "tracker"); }
 
 std::string waypointMetadata(const WaypointConfig& c) {
   if (!c.enabled) return "";

@@ -54,9 +54,11 @@ Eigen::Isometry3d CameraMount::cameraToRobot() const {
   return t;
 }
 
-CameraMount CameraMount::fromYaml(const YAML::Node& node) {
+CameraMount CameraMount::fromYaml(const YAML::Node& node) { return fromYaml(node, CameraMount{}); }
+
+CameraMount CameraMount::fromYaml(const YAML::Node& node, const CameraMount& start) {
   rejectUnknownKeys(node, {"x", "y", "z", "roll", "pitch", "yaw"}, "camera mount");
-  CameraMount m;
+  CameraMount m = start;
   if (node["x"]) m.x_m = finiteValue(node, "x", "camera mount");
   if (node["y"]) m.y_m = finiteValue(node, "y", "camera mount");
   if (node["z"]) m.z_m = finiteValue(node, "z", "camera mount");
@@ -98,17 +100,19 @@ void DepthCamera::validate() const {
   if (!(max_range_m > min_range_m) || !std::isfinite(max_range_m)) fail("max_range", max_range_m);
 }
 
-DepthCamera DepthCamera::fromYaml(const YAML::Node& node) {
+DepthCamera DepthCamera::fromYaml(const YAML::Node& node) { return fromYaml(node, DepthCamera{}); }
+
+DepthCamera DepthCamera::fromYaml(const YAML::Node& node, const DepthCamera& start) {
   rejectUnknownKeys(node, {"width", "height", "hfov_deg", "vfov_deg", "min_range", "max_range", "mount"},
                     "depth camera");
-  DepthCamera c;
+  DepthCamera c = start;
   if (node["width"]) c.width = static_cast<int>(finiteValue(node, "width", "depth camera"));
   if (node["height"]) c.height = static_cast<int>(finiteValue(node, "height", "depth camera"));
   if (node["hfov_deg"]) c.hfov_rad = finiteValue(node, "hfov_deg", "depth camera") * kDegToRad;
   if (node["vfov_deg"]) c.vfov_rad = finiteValue(node, "vfov_deg", "depth camera") * kDegToRad;
   if (node["min_range"]) c.min_range_m = finiteValue(node, "min_range", "depth camera");
   if (node["max_range"]) c.max_range_m = finiteValue(node, "max_range", "depth camera");
-  if (node["mount"]) c.mount = CameraMount::fromYaml(node["mount"]);
+  if (node["mount"]) c.mount = CameraMount::fromYaml(node["mount"], c.mount);
   c.validate();
   return c;
 }

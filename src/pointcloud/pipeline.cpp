@@ -51,8 +51,10 @@ void PipelineConfig::validate() const {
   throw Error(os.str());
 }
 
-PipelineConfig PipelineConfig::fromYaml(const YAML::Node& node) {
-  PipelineConfig c;
+PipelineConfig PipelineConfig::fromYaml(const YAML::Node& node) { return fromYaml(node, PipelineConfig{}); }
+
+PipelineConfig PipelineConfig::fromYaml(const YAML::Node& node, const PipelineConfig& start) {
+  PipelineConfig c = start;
   if (!node || node.IsNull()) return c;
   if (!node.IsMap()) throw Error("pipeline config: expected a map");
   static const std::set<std::string> known = {"leaf", "sor_k", "sor_std", "max_height",

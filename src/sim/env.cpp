@@ -101,8 +101,8 @@ EnvConfig EnvConfig::fromYaml(const YAML::Node& n, const std::string& base_dir) 
     if (r["period"]) c.robot.period_s = read<double>(r["period"], "robot.period");
   }
   try {
-    if (n["camera"]) c.camera = pointcloud::DepthCamera::fromYaml(n["camera"]);
-    if (n["pipeline"]) c.pipeline = pointcloud::PipelineConfig::fromYaml(n["pipeline"]);
+    if (n["camera"]) c.camera = pointcloud::DepthCamera::fromYaml(n["camera"], c.camera);
+    if (n["pipeline"]) c.pipeline = pointcloud::PipelineConfig::fromYaml(n["pipeline"], c.pipeline);
     if (n["costmap"]) c.costmap = costmap::CostmapConfig::fromYaml(n["costmap"]);
   } catch (const Error&) {
     throw;

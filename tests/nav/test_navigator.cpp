@@ -40,6 +40,10 @@ sim::EnvConfig randomFamily(int level) {
   return env;
 }
 
+// How the Navigator is steered in these tests: as the model's metadata says, the planner on
+// (the model's planner keys, or the defaults), or off.
+enum class Steer { Model, On, Off };
+
 struct Episode {
   std::vector<int> actions;
   bool success = false, collision = false;
@@ -113,26 +117,23 @@ Odometry odometryOf(const sim::Env& env) {
 // Checks the costmap image against the environment's at every step.
 Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, std::uint64_t seed, int max_steps,
                          NavStatus* last_status = nullptr,
-                         NavigatorConfig::Waypoints waypoints = NavigatorConfig::Waypoints::Model,
+                         Steer waypoints = Steer::Model,
                          const nav::RecoveryConfig* recovery = nullptr, int* recovering_steps = nullptr,
                          const nav::TrackerConfig* tracker = nullptr, int* tracking_steps = nullptr,
                          const nav::ScanConfig* scan = nullptr, int* scanning_steps = nullptr,
                          const nav::WaypointConfig* planner = nullptr) {
   sim::Env env(cfg);
   NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
-  if (planner) {
-    nc.planner_fine = planner->fine;
-    nc.planner_inflation_m = planner->inflation_m;
-    nc.planner_unknown_cost = planner->unknown_cost;
-    nc.planner_clearance_cost = planner->clearance_cost;
-    nc.planner_start_shadow_m = planner->start_shadow_m;
-    nc.planner_unknown_edge_m = planner->unknown_edge_m;
-  }
-  if (scan) nc.scan = *scan;
+  nav::ControllerConfig& ctl = nc.controller;
+  ctl = nav::ModelPolicy::load(model).info().controller;
+  if (waypoints == Steer::On) ctl.planner.enabled = true;
+  if (waypoints == Steer::Off) ctl.planner.enabled = false;
+  if (planner) ctl.planner = *planner;
+  if (scan) ctl.scan = *scan;
   if (scanning_steps) *scanning_steps = 0;
-  nc.waypoints = waypoints;
-  if (recovery) nc.recovery = *recovery;
-  if (tracker) nc.tracker = *tracker;
+  if (recovery) ctl.recovery = *recovery;
+  if (tracker) ctl.tracker = *tracker;
+  nc.controller_from_model = waypoints == Steer::Model && !planner && !scan && !recovery && !tracker;
   if (recovering_steps) *recovering_steps = 0;
   if (tracking_steps) *tracking_steps = 0;
   Navigator nav(model, nc);
@@ -201,9 +202,9 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithWaypoints) {
     const Episode unsteered = closedLoop(cfg, plain, seed, 60);
     const Episode forced = closedLoop(cfg, plain, seed, 60, nullptr, /*force_steering=*/true);
     differs = differs || forced.actions != unsteered.actions;
-    EXPECT_EQ(throughNavigator(cfg, model, seed, 60, nullptr, NavigatorConfig::Waypoints::Off).actions,
+    EXPECT_EQ(throughNavigator(cfg, model, seed, 60, nullptr, Steer::Off).actions,
               unsteered.actions);
-    EXPECT_EQ(throughNavigator(cfg, plain, seed, 60, nullptr, NavigatorConfig::Waypoints::On).actions, forced.actions);
+    EXPECT_EQ(throughNavigator(cfg, plain, seed, 60, nullptr, Steer::On).actions, forced.actions);
   }
   EXPECT_TRUE(differs) << "steering changed no action";
 }
@@ -225,7 +226,7 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithRecovery) {
     SCOPED_TRACE("seed " + std::to_string(seed) + ", controller " + nav::toString(rc.controller));
     int recoveries = 0, recovering_steps = 0;
     const Episode ref = closedLoop(cfg, model, seed, 80, nullptr, false, &rc, &recoveries);
-    const Episode got = throughNavigator(cfg, model, seed, 80, nullptr, NavigatorConfig::Waypoints::Model, &rc,
+    const Episode got = throughNavigator(cfg, model, seed, 80, nullptr, Steer::Model, &rc,
                                          &recovering_steps);
     ASSERT_GT(ref.actions.size(), 5u);
     EXPECT_EQ(got.actions, ref.actions);
@@ -255,7 +256,7 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithThePassageTracker) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     int ref_steps = 0, got_steps = 0;
     const Episode ref = closedLoop(cfg, model, seed, 80, nullptr, true, &rc, nullptr, &tc, &ref_steps);
-    const Episode got = throughNavigator(cfg, model, seed, 80, nullptr, NavigatorConfig::Waypoints::On, &rc, nullptr,
+    const Episode got = throughNavigator(cfg, model, seed, 80, nullptr, Steer::On, &rc, nullptr,
                                          &tc, &got_steps);
     ASSERT_GT(ref.actions.size(), 5u);
     EXPECT_EQ(got.actions, ref.actions);
@@ -264,18 +265,19 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithThePassageTracker) {
     tracking += got_steps;
   }
   EXPECT_GT(tracked, 0) << "the tracker never drove: the test would not notice a missing tracker";
-  // Off with the waypoint steering off: an error naming the key.
+  // Without the planner: an error naming the key.
   NavigatorConfig nc;
-  nc.waypoints = NavigatorConfig::Waypoints::Off;
-  nc.tracker.enabled = true;
+  nc.controller_from_model = false;
+  nc.controller.tracker.enabled = true;
   try {
     nc.validate();
     FAIL() << "no error";
   } catch (const NavigatorError& e) {
     EXPECT_NE(std::string(e.what()).find("tracker.enabled"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{tracker: {speed: 0.5}}")), NavigatorError);
-  EXPECT_TRUE(NavigatorConfig::fromYaml(YAML::Load("{waypoints: on, tracker: {enabled: true, horizon: 1.5}}")).tracker.enabled);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{controller: {tracker: {speed: 0.5}}}")), NavigatorError);
+  EXPECT_TRUE(NavigatorConfig::fromYaml(YAML::Load("{controller: {planner: {enabled: true}, tracker: {enabled: true, horizon: 1.5}}}"))
+                  .controller.tracker.enabled);
 }
 
 // With the start scan (and the planner, the tracker and recovery), the Navigator turns on the
@@ -294,7 +296,7 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Episode ref = closedLoop(cfg, model, seed, 90, nullptr, true, &rc, nullptr, &tc, nullptr, &sc);
     int scanning = 0;
-    const Episode got = throughNavigator(cfg, model, seed, 90, nullptr, NavigatorConfig::Waypoints::On, &rc, nullptr,
+    const Episode got = throughNavigator(cfg, model, seed, 90, nullptr, Steer::On, &rc, nullptr,
                                          &tc, nullptr, &sc, &scanning);
     ASSERT_GT(ref.actions.size(), 40u);
     EXPECT_EQ(got.actions, ref.actions);
@@ -309,14 +311,14 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
     EXPECT_NE(got.actions, closedLoop(cfg, model, seed, 90, nullptr, true, &rc, nullptr, &tc).actions);
   }
   // The keys, their errors and the YAML round trip.
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{scan: {turn: -5}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{scan: {turns: 5}}")), NavigatorError);
-  NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load("{scan: {enabled: true, turn: 270}}"));
-  EXPECT_TRUE(nc.scan.enabled);
-  EXPECT_DOUBLE_EQ(nc.scan.turn_deg, 270.0);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{controller: {scan: {turn: -5}}}")), NavigatorError);
+  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{controller: {scan: {turns: 5}}}")), NavigatorError);
+  NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load("{controller: {scan: {enabled: true, turn: 270}}}"));
+  EXPECT_TRUE(nc.controller.scan.enabled);
+  EXPECT_DOUBLE_EQ(nc.controller.scan.turn_deg, 270.0);
   const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
-  EXPECT_TRUE(back.scan.enabled);
-  EXPECT_DOUBLE_EQ(back.scan.turn_deg, 270.0);
+  EXPECT_TRUE(back.controller.scan.enabled);
+  EXPECT_DOUBLE_EQ(back.controller.scan.turn_deg, 270.0);
 }
 
 // The main job's planner settings (the fine episode map, inflation 0.225 m, unknown cost 1,
@@ -346,7 +348,7 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     int ref_tracked = 0;
     const Episode ref = closedLoop(cfg, model, seed, 120, nullptr, true, &rc, nullptr, &tc, &ref_tracked, &sc, &wc);
-    const Episode got = throughNavigator(cfg, model, seed, 120, nullptr, NavigatorConfig::Waypoints::On, &rc, nullptr,
+    const Episode got = throughNavigator(cfg, model, seed, 120, nullptr, Steer::On, &rc, nullptr,
                                          &tc, nullptr, &sc, nullptr, &wc);
     ASSERT_GT(ref.actions.size(), 60u);
     EXPECT_GT(ref_tracked, 0);
@@ -354,35 +356,73 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
     EXPECT_NE(got.actions, closedLoop(cfg, model, seed, 120, nullptr, true, &rc, nullptr, &tc, nullptr, &sc).actions)
         << "the coarse map drives otherwise";
   }
-  // The keys, their errors and the YAML round trip.
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {inflation: -1}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {finer: true}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {fine: true}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {unknown_cost: -0.5}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {clearance_cost: -1}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{waypoints: off, planner: {clearance_cost: 4}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {start_shadow: -0.8}}")), NavigatorError);
-  EXPECT_THROW(NavigatorConfig::fromYaml(YAML::Load("{planner: {unknown_edge: 1.5}}")), NavigatorError);
-  const NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load(
-      "{planner: {fine: true, inflation: 0.225, unknown_cost: 1, clearance_cost: 4, start_shadow: 0.8, unknown_edge: 0.15}}"));
-  EXPECT_DOUBLE_EQ(nc.planner_start_shadow_m, 0.8);
-  EXPECT_DOUBLE_EQ(nc.planner_unknown_edge_m, 0.15);
-  EXPECT_TRUE(nc.planner_fine);
-  EXPECT_DOUBLE_EQ(nc.planner_inflation_m, 0.225);
-  EXPECT_DOUBLE_EQ(nc.planner_unknown_cost, 1.0);
-  EXPECT_DOUBLE_EQ(nc.planner_clearance_cost, 4.0);
+  // The preset by name, its errors and the YAML round trip; the keys that moved into the controller.
+  const NavigatorConfig nc = NavigatorConfig::fromYaml(YAML::Load("{controller: hybrid}"));
+  EXPECT_FALSE(nc.controller_from_model);
+  EXPECT_EQ(nc.controller.toYaml(), nav::ControllerConfig::load("hybrid").toYaml());
   const NavigatorConfig back = NavigatorConfig::fromYaml(YAML::Load(nc.toYaml()));
-  EXPECT_TRUE(back.planner_fine);
-  EXPECT_DOUBLE_EQ(back.planner_inflation_m, 0.225);
-  EXPECT_DOUBLE_EQ(back.planner_unknown_cost, 1.0);
-  EXPECT_DOUBLE_EQ(back.planner_clearance_cost, 4.0);
-  EXPECT_DOUBLE_EQ(back.planner_start_shadow_m, 0.8);
-  EXPECT_DOUBLE_EQ(back.planner_unknown_edge_m, 0.15);
-  const NavigatorConfig defaults = NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml()));
-  EXPECT_LT(defaults.planner_inflation_m, 0.0);
-  EXPECT_LT(defaults.planner_clearance_cost, 0.0);
-  EXPECT_EQ(defaults.planner_start_shadow_m, 0.0);
-  EXPECT_EQ(defaults.planner_unknown_edge_m, 0.0);
+  EXPECT_EQ(back.controller.toYaml(), nc.controller.toYaml());
+  EXPECT_TRUE(NavigatorConfig::fromYaml(YAML::Load(NavigatorConfig{}.toYaml())).controller_from_model);
+  auto message = [](const char* yaml) {
+    try {
+      NavigatorConfig::fromYaml(YAML::Load(yaml));
+    } catch (const NavigatorError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{controller: {planner: {inflation: -1}}}").find("inflation"), std::string::npos);
+  EXPECT_NE(message("{controller: {planner: {finer: true}}}").find("unknown key 'finer'"), std::string::npos);
+  EXPECT_NE(message("{controller: hybird}").find("preset 'hybird' does not exist"), std::string::npos);
+  EXPECT_NE(message("{planner: {fine: true}}").find("part of the controller"), std::string::npos);
+  EXPECT_NE(message("{waypoints: on}").find("part of the controller"), std::string::npos);
+  EXPECT_NE(message("{controller: {recovery: {enabled: true, shield: true}}}").find("recovery.shield"), std::string::npos);
+}
+
+// The hybrid preset (data/controllers/hybrid.yaml) through the Navigator's `controller` key with
+// the default sensing: the same actions as drqn-eval's closed loop, the stack that
+// nav::buildStack composes from the same preset, on coffee-like rooms.
+TEST(Navigator, HybridPresetGivesTheActionsOfTheEvaluationStack) {
+  const std::string model = tinyModel("drqn_hybrid", rl::drqnConfig(), 31);
+  sim::EnvConfig cfg = randomFamily(0);
+  cfg.scenario.family = sim::Family::Coffee;
+  const nav::ControllerConfig hybrid = nav::ControllerConfig::load("hybrid");
+  NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  nc.controller_from_model = false;
+  nc.controller = hybrid;
+  for (std::uint64_t seed : {3u, 5u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    // drqn-eval's closed loop: the stack around the model, sensing each step's costmap.
+    auto stack = nav::buildStack(std::make_unique<nav::ModelPolicy>(nav::ModelPolicy::load(model)), hybrid, cfg,
+                                 nav::DwaConfig{});
+    sim::Env env(cfg);
+    sim::Observation obs = env.reset(seed);
+    stack->reset();
+    std::vector<int> ref;
+    for (int k = 0; k < 120; ++k) {
+      stack->sense(env.costmap());
+      const int a = stack->act(obs);
+      ref.push_back(a);
+      const sim::StepResult r = env.step(a);
+      obs = r.observation;
+      if (r.terminated || r.truncated) break;
+    }
+    // The Navigator on the same clouds and poses.
+    sim::Env env2(cfg);
+    env2.reset(seed);
+    Navigator nav(model, nc);
+    const Goal goal{env2.scenario().goal_x_m, env2.scenario().goal_y_m};
+    std::vector<int> got;
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+      const NavResult r = nav.update(env2.lastCameraCloud(), odometryOf(env2), goal, env2.time());
+      ASSERT_EQ(r.diag.status, NavStatus::Ok) << r.diag.message;
+      got.push_back(r.diag.action);
+      const sim::StepResult s = env2.step(r.diag.action);
+      if (s.terminated || s.truncated) break;
+    }
+    ASSERT_GT(ref.size(), 60u);
+    EXPECT_EQ(got, ref);
+  }
 }
 
 TEST(Navigator, SameActionsAsTheEnvironmentWithA3FrameDqn) {

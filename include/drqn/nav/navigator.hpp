@@ -4,9 +4,7 @@
 #pragma once
 
 #include "drqn/costmap/types.hpp"
-#include "drqn/nav/recovery.hpp"
-#include "drqn/nav/scan.hpp"
-#include "drqn/nav/waypoint.hpp"
+#include "drqn/nav/controller.hpp"
 #include "drqn/pointcloud/camera.hpp"
 #include "drqn/pointcloud/pipeline.hpp"
 
@@ -58,8 +56,9 @@ struct CameraIntrinsics {
 };
 
 /// Everything the Navigator needs besides the model. Defaults: a Kinect v1 at 640 x 480
-/// (57° x 43°, 0.8–4.0 m) mounted 0.60 m above the ground and pitched down 15°, a robot of
-/// radius 0.25 m and height 1.35 m, the paper's filters and 6 m x 6 m costmap (DESIGN.md).
+/// (57° x 43°, 0.8–4.0 m) mounted 0.60 m above the ground and pitched down 5°, a robot of
+/// radius 0.25 m and height 1.35 m, the paper's filters with the outlier filter's radius
+/// rescue and the 6 m x 6 m costmap (docs/design.md, "Sensing defaults").
 ///
 /// YAML (every key optional; unknown keys throw NavigatorError naming them):
 ///   camera:   {width, height, fx, fy, cx, cy | hfov_deg, vfov_deg, min_range, max_range,
@@ -72,11 +71,9 @@ struct CameraIntrinsics {
 ///   goal_tolerance: 0.3                  # m
 ///   turn_in_place_deg: 90                # a new goal farther off the heading: turn in place first
 ///   velocity_source: odometry            # or `command`: which (v, ω) the model sees
-///   waypoints: model                     # or `on` / `off`: steering by the waypoint planner
-///   planner:  {fine: false, inflation: 0.2, unknown_cost: 0.3}  # planner overrides (absent: the model's)
-///   recovery: {enabled: false, window: 25, progress: 0.3, steps: 15}
-///   tracker:  {enabled: false, clearance: 0.5, horizon: 2, lookahead: 0.3, turn: 20, speed: 0.6}
-///   scan:     {enabled: false, turn: 360}  # after reset(): turn in place once round, then to the goal
+///   controller: model                    # or none, hybrid, FILE.yaml, or a map:
+///               {planner: {...}, tracker: {...}, recovery: {...}, scan: {...}, shield: {...}}
+///                                        # docs/controller.md; the scan turns after reset()
 ///   limits:   {stale_odometry: 0.5, stale_cloud: 0.5, max_frame_gap: 1.0,
 ///              max_pose_jump: 0.3, max_yaw_jump_deg: 30}
 /// fx/fy (with optional cx/cy, default the image centre) and hfov_deg/vfov_deg are
@@ -86,10 +83,10 @@ struct NavigatorConfig {
   CameraIntrinsics intrinsics = CameraIntrinsics::kinectV1(640, 480);
   double min_range_m = 0.8;           ///< valid depth range; depth images outside become NaN
   double max_range_m = 4.0;
-  pointcloud::CameraMount mount;      ///< camera optical frame on the robot
+  pointcloud::CameraMount mount = sim::defaultCamera().mount;  ///< camera optical frame on the robot
   double robot_radius_m = 0.25;
   double robot_height_m = 1.35;
-  pointcloud::PipelineConfig pipeline;
+  pointcloud::PipelineConfig pipeline = sim::defaultPipeline();
   costmap::CostmapConfig costmap;
   int frame_stack = 3;
   double period_s = 0.2;
@@ -115,38 +112,12 @@ struct NavigatorConfig {
   /// the previous frame, plus these margins, is a PoseJump.
   double max_pose_jump_m = 0.3;
   double max_yaw_jump_rad = 30.0 * 3.14159265358979323846 / 180.0;
-  /// Steering by the waypoint planner (docs/waypoints.md) [waypoints]: Model (`model`) as the
-  /// model's metadata says (`waypoints=1`), On (`on`) for any model (with the model's planner
-  /// keys if it has them, else the defaults), Off (`off`) never.
-  enum class Waypoints { Model, On, Off };
-  Waypoints waypoints = Waypoints::Model;
-  /// [planner] {fine, inflation, unknown_cost, clearance_cost, start_shadow, unknown_edge}:
-  /// overrides of the steering planner's keys (docs/waypoints.md): fine plans on the costmap
-  /// memory's grid ("The fine episode map"); inflation (m) blocks cells that near an obstacle cell; unknown_cost is
-  /// the extra cost per metre through UNKNOWN cells; clearance_cost the extra cost per metre at
-  /// the inflation's edge; start_shadow (m, with fine) plans the unseen cells near the start
-  /// behind which nothing was seen as obstacles ("The start's shadow"); unknown_edge (m) plans
-  /// the unseen cells that near an obstacle as obstacles ("An obstacle's unseen side"). Absent
-  /// (negative here): the model's, or the defaults (start_shadow, unknown_edge: off).
-  bool planner_fine = false;
-  double planner_inflation_m = -1.0;
-  double planner_unknown_cost = -1.0;
-  double planner_clearance_cost = -1.0;
-  double planner_start_shadow_m = 0.0;
-  double planner_unknown_edge_m = 0.0;
-  /// [recovery] {enabled, window, progress, steps} (docs/recovery.md): while the goal distance
-  /// stalls, the straight-to-goal controller (toward the waypoint when steered) drives instead
-  /// of the model. Off by default.
-  nav::RecoveryConfig recovery;
-  /// [tracker] {enabled, clearance, horizon, lookahead, turn, speed} (docs/waypoints.md, "Narrow
-  /// passages"): where the planner's path ahead runs near obstacles, a path tracker drives
-  /// instead of the model (the recovery controller, when it drives, comes first). Needs the
-  /// waypoint steering. Off by default.
-  nav::TrackerConfig tracker;
-  /// [scan] {enabled, turn} (docs/scan.md): after reset() the robot turns in place through `turn`
-  /// degrees toward the goal's side and on until it faces the goal before the model drives
-  /// (nav::StartScan); the model, the planner and the recovery start after it. Off by default.
-  nav::ScanConfig scan;
+  /// [controller] What sits between the model and the wheels (docs/controller.md): `model`
+  /// (what the model's metadata records: the controller it was trained in, or none), a preset
+  /// (`none`, `hybrid`), a controller file's path, or a map of the schema's sections
+  /// (planner, tracker, recovery, scan, shield). controller_from_model: `model`.
+  bool controller_from_model = true;
+  nav::ControllerConfig controller;
 
   /// The depth camera model of the costmap's clearing: size, a field of view enclosing every
   /// pixel's ray, valid range, mount.

@@ -2,6 +2,7 @@
 /// the straight-to-goal heuristic (how hard is a scenario?) and scripted action lists.
 #pragma once
 
+#include "drqn/nav/controller.hpp"
 #include "drqn/nav/recovery.hpp"
 #include "drqn/nav/scan.hpp"
 #include "drqn/nav/shield.hpp"
@@ -90,7 +91,8 @@ struct ModelInfo {
   int sor_k = 50;
   double sor_std = 1.0;
   /// `pipeline.rescue_neighbors`, `pipeline.rescue_radius`: the radius rescue of the outlier
-  /// filter (docs/pointcloud.md), written only when on; absent: off.
+  /// filter (docs/pointcloud.md); absent (rescue_known false): the environment's default.
+  bool rescue_known = false;
   int rescue_neighbors = 0;
   double rescue_radius_m = pointcloud::PipelineConfig{}.rescue_radius_m;
   /// `shield=1` with `shield.horizon`, `shield.margin`: trained acting through the action
@@ -102,6 +104,9 @@ struct ModelInfo {
   /// `tracker=1` with `tracker.*`: trained with the passage tracker taking the narrow stretches,
   /// which drqn-eval then switches on.
   TrackerConfig tracker;
+  /// The whole controller the model was trained or tuned in: `controller.*` keys (every key
+  /// of ControllerConfig), or for older files the planner, tracker and shield above.
+  ControllerConfig controller;
 };
 
 /// Reads ModelInfo from a model file's metadata text (unknown keys are ignored).
@@ -109,6 +114,9 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata);
 /// The sensing keys of ModelInfo for `costmap` and `pipeline` as metadata lines (what
 /// drqn-train writes).
 std::string sensingMetadata(const costmap::CostmapConfig& costmap, const pointcloud::PipelineConfig& pipeline);
+/// The sensing of ModelInfo as an environment YAML map (costmap slice, outlier filter; the
+/// rescue only when recorded), for EnvConfig::fromYaml: what the model is evaluated with.
+std::string sensingYaml(const ModelInfo& info);
 /// The shield keys of ModelInfo as metadata lines (empty when the shield is off).
 std::string shieldMetadata(const ShieldConfig& shield);
 

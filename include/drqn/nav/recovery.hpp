@@ -24,11 +24,25 @@ struct RecoveryConfig {
   /// `greedy` (GreedyGoalPolicy, straight to the goal or waypoint, blind).
   enum class Controller { Dwa, Greedy };
   Controller controller = Controller::Dwa;
+  /// [shield] The fallback also drives when the action shield (the controller's shield
+  /// horizon and margin) vetoes the policy's action on the newest map.
+  bool on_veto = false;
   /// Throws nav::Error naming the field out of its domain.
   void validate() const;
   /// Reads the keys above from a map (absent keys keep their defaults); unknown keys and bad
   /// values throw Error naming the key. Validates.
   static RecoveryConfig fromYaml(const YAML::Node& node);
+  /// The key table (keys.hpp).
+  template <class V>
+  static void visitKeys(RecoveryConfig& c, V& v) {
+    v("enabled", c.enabled, "", "hand the wheel to a fallback controller while the goal distance stalls");
+    v.choice("controller", c.controller, {{"dwa", Controller::Dwa}, {"greedy", Controller::Greedy}},
+             "the fallback: DWA (obstacle-aware) or straight to the goal or waypoint");
+    v("window", c.window_steps, "steps", "steps over which the goal distance must fall by `progress`");
+    v("progress", c.progress_m, "m", "progress expected per window");
+    v("steps", c.fallback_steps, "steps", "steps the fallback drives once stuck");
+    v("shield", c.on_veto, "", "the fallback also drives when the action shield vetoes the policy's action");
+  }
 };
 
 /// `dwa` or `greedy`.

@@ -20,6 +20,12 @@ struct ScanConfig {
   /// Reads the keys above (absent keys keep their defaults); unknown keys and bad values throw
   /// Error naming the key. Validates.
   static ScanConfig fromYaml(const YAML::Node& node);
+  /// The key table (keys.hpp).
+  template <class V>
+  static void visitKeys(ScanConfig& c, V& v) {
+    v("enabled", c.enabled, "", "turn in place once round at the start, then to the goal");
+    v("turn", c.turn_deg, "deg", "rotation before the turn to the goal, in [0, 720]");
+  }
 };
 
 /// The scan's schedule on its own (for controllers that hold their policies themselves, like

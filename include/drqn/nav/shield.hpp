@@ -25,6 +25,13 @@ struct ShieldConfig {
   /// Keys enabled, horizon, margin; absent keys keep their defaults; unknown keys and bad
   /// values throw Error naming them.
   static ShieldConfig fromYaml(const YAML::Node& node);
+  /// The key table (keys.hpp).
+  template <class V>
+  static void visitKeys(ShieldConfig& c, V& v) {
+    v("enabled", c.enabled, "", "act through the action shield: the best action whose motion keeps clear");
+    v("horizon", c.horizon_s, "s", "seconds each action is checked ahead");
+    v("margin", c.margin_m, "m", "clearance added to the robot radius");
+  }
 };
 
 /// The check is geometric and static: the costmap is robot-centred and heading-aligned, so for

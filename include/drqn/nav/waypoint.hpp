@@ -61,6 +61,22 @@ struct WaypointConfig {
   /// Reads the keys above from a map (absent keys keep their defaults); unknown keys and bad
   /// values throw Error naming the key. Validates.
   static WaypointConfig fromYaml(const YAML::Node& node);
+  /// The key table (keys.hpp).
+  template <class V>
+  static void visitKeys(WaypointConfig& c, V& v) {
+    v("enabled", c.enabled, "", "steer the policy toward waypoints of the grid planner");
+    v("fine", c.fine, "", "episode map at the costmap memory's resolution, copied cell by cell (needs memory)");
+    v("inflation", c.inflation_m, "m", "cells nearer than this to an obstacle are blocked");
+    v("clearance", c.clearance_m, "m", "band beyond the inflation where a path pays the clearance cost");
+    v("clearance_cost", c.clearance_cost, "per m", "extra cost at the inflation's edge, falling to 0 across the band");
+    v("unknown_cost", c.unknown_cost, "per m", "extra cost through UNKNOWN cells");
+    v("blocked_cost", c.blocked_cost, "per m", "extra cost through a blocked cell");
+    v("lookahead", c.lookahead_m, "m", "arc length along the path to the waypoint");
+    v("memory", c.memory, "", "plan on a map of the whole episode instead of the newest costmap");
+    v("world_size", c.world_size_m, "m", "side of the episode map");
+    v("start_shadow", c.start_shadow_m, "m", "the start's unseen near side planned as obstacle out to this (0 off; needs fine)");
+    v("unknown_edge", c.unknown_edge_m, "m", "UNKNOWN cells this near an obstacle planned as obstacle (0 off)");
+  }
 };
 
 /// The keys of an enabled WaypointConfig as model metadata lines (empty when off).
@@ -137,6 +153,16 @@ struct TrackerConfig {
   /// Reads the keys above (absent keys keep their defaults); unknown keys and bad values throw
   /// Error naming the key. Validates.
   static TrackerConfig fromYaml(const YAML::Node& node);
+  /// The key table (keys.hpp).
+  template <class V>
+  static void visitKeys(TrackerConfig& c, V& v) {
+    v("enabled", c.enabled, "", "a path tracker drives through narrow passages of the planner's path");
+    v("clearance", c.clearance_m, "m", "a path point this near an obstacle is narrow");
+    v("horizon", c.horizon_m, "m", "path length checked ahead");
+    v("lookahead", c.lookahead_m, "m", "path length to the tracked point");
+    v("turn", c.turn_deg, "deg", "heading error above which the tracker turns in place");
+    v("speed", c.speed_mps, "m/s", "forward speed: 0.2, 0.4 or 0.6");
+  }
 };
 
 /// The keys of an enabled TrackerConfig as model metadata lines (`tracker=1`, `tracker.*`;

@@ -31,6 +31,8 @@ struct CameraMount {
   /// Reads keys x, y, z (m) and roll, pitch, yaw (degrees); absent keys keep their defaults.
   /// Throws Error naming an unknown key or a non-finite value.
   static CameraMount fromYaml(const YAML::Node& node);
+  /// The same, absent keys keeping the values of `start`.
+  static CameraMount fromYaml(const YAML::Node& node, const CameraMount& start);
   /// From six values x, y, z (m), roll, pitch, yaw (degrees), the command lines' `--mount`.
   /// Throws Error naming the count or the non-finite value.
   static CameraMount fromValues(const std::vector<double>& values);
@@ -56,6 +58,8 @@ struct DepthCamera {
   void validate() const;
   /// Reads keys width, height, hfov_deg, vfov_deg, min_range, max_range and a mount map.
   static DepthCamera fromYaml(const YAML::Node& node);
+  /// The same, absent keys keeping the values of `start`.
+  static DepthCamera fromYaml(const YAML::Node& node, const DepthCamera& start);
 };
 
 /// Converts a depth image (row-major, width*height values, millimetres, 0 = invalid, the

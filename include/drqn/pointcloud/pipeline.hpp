@@ -33,6 +33,8 @@ struct PipelineConfig {
   /// rescue_radius; absent keys keep
   /// their defaults; an unknown key throws Error naming it.
   static PipelineConfig fromYaml(const YAML::Node& node);
+  /// The same, absent keys keeping the values of `start`.
+  static PipelineConfig fromYaml(const YAML::Node& node, const PipelineConfig& start);
 };
 
 /// Wall time of each stage of the last run(), milliseconds.

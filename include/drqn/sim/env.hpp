@@ -53,12 +53,29 @@ struct ScenarioSource {
   std::optional<Scenario> fixed;
 };
 
-/// Everything an environment needs. Defaults are DESIGN.md's.
+/// The simulated robot's camera: pointcloud::DepthCamera's 80 x 60 Kinect v1-like view (57 x 43
+/// degrees, 0.8-4.0 m) 0.60 m above the floor, pitched 5 degrees down (docs/design.md,
+/// "Sensing": the shelf slabs and table tops a 15-degree pitch never sees from near).
+inline pointcloud::DepthCamera defaultCamera() {
+  pointcloud::DepthCamera c;
+  c.mount.pitch_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  return c;
+}
+/// The simulated robot's filter pipeline: the paper's, with the outlier filter's radius rescue
+/// keeping voxels that 2 voxels within 0.075 m support (thin rows: a table top's edge).
+inline pointcloud::PipelineConfig defaultPipeline() {
+  pointcloud::PipelineConfig p;
+  p.rescue_neighbors = 2;
+  return p;
+}
+
+/// Everything an environment needs. Defaults are docs/design.md's; a YAML map's `camera` and
+/// `pipeline` keys change these defaults key by key.
 struct EnvConfig {
   RobotConfig robot;
-  pointcloud::DepthCamera camera;  ///< 80 x 60, 57 x 43 degrees, 0.8-4.0 m, 0.60 m / 15 degrees
+  pointcloud::DepthCamera camera = defaultCamera();  ///< 80 x 60, 57 x 43 degrees, 0.8-4.0 m, 0.60 m / 5 degrees
   NoiseConfig noise;
-  pointcloud::PipelineConfig pipeline;  ///< threads must be 1 (determinism; parallelism is per env)
+  pointcloud::PipelineConfig pipeline = defaultPipeline();  ///< threads must be 1 (determinism; parallelism is per env)
   costmap::CostmapConfig costmap;
   RewardConfig reward;
   int max_steps = 200;          ///< truncation
