@@ -6,7 +6,7 @@
   <arg name="model" default="$(find drqn_ros)/../drqn/models/drqn.bin"
        doc="trained model file (docs/model-format.md)"/>
   <arg name="config" default=""
-       doc="Navigator YAML (camera intrinsics and mount, robot, filters, costmap, limits); empty: the defaults, a Kinect v1 at 640x480, 0.60 m up, pitched down 15 degrees"/>
+       doc="Navigator YAML (camera intrinsics and mount, robot, filters, costmap, limits); empty: the defaults, a Kinect v1 at 640x480, 0.60 m up, pitched down 5 degrees, the outlier rescue 2, controller: model (docs/controller.md)"/>
   <arg name="cloud_topic" default="camera/depth/points"
        doc="sensor_msgs/PointCloud2 in the camera's optical frame"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry"/>
