@@ -18,6 +18,7 @@ SequenceReplay::SequenceReplay(const ReplayConfig& config) : config_(config), rn
   states_.assign(n * static_cast<std::size_t>(config.state_dim), 0.0f);
   rnn_.assign(n * 2 * static_cast<std::size_t>(config.lstm_hidden), 0.0f);
   actions_.assign(n, 0);
+  teachers_.assign(n, -1);
   rewards_.assign(n, 0.0f);
   flags_.assign(n, 0);
   starts_.assign(n, 0);
@@ -25,7 +26,7 @@ SequenceReplay::SequenceReplay(const ReplayConfig& config) : config_(config), rn
 
 std::size_t SequenceReplay::memoryBytes() const {
   return maps_.size() + sizeof(float) * (states_.size() + rnn_.size() + rewards_.size()) +
-         sizeof(std::int32_t) * actions_.size() + flags_.size() + sizeof(std::uint64_t) * starts_.size();
+         sizeof(std::int32_t) * actions_.size() + teachers_.size() + flags_.size() + sizeof(std::uint64_t) * starts_.size();
 }
 
 void SequenceReplay::push(const Frame& f, const float* h, const float* c, std::uint64_t episode_start) {
@@ -41,6 +42,7 @@ void SequenceReplay::push(const Frame& f, const float* h, const float* c, std::u
   }
   flags_[s] = 0;
   actions_[s] = 0;
+  teachers_[s] = -1;
   rewards_[s] = 0;
   starts_[s] = episode_start;
   ++next_;
@@ -55,12 +57,15 @@ void SequenceReplay::beginEpisode(const Frame& first, const float* h, const floa
 }
 
 void SequenceReplay::append(int action, float reward, bool terminal, const Frame& next, const float* h,
-                            const float* c) {
+                            const float* c, int teacher) {
   if (!open_) throw Error("SequenceReplay::append: no running episode (call beginEpisode first)");
+  if (teacher < -1 || teacher > 127)
+    throw Error("SequenceReplay::append: teacher action " + std::to_string(teacher) + " outside [-1, 127]");
   checkFrame(next, config_.map_height, config_.map_width, config_.state_dim);
   const std::size_t s = slot(next_ - 1);
   push(next, h, c, current_start_);
   actions_[s] = action;
+  teachers_[s] = static_cast<std::int8_t>(teacher);
   rewards_[s] = reward;
   flags_[s] = static_cast<std::uint8_t>(1 | (terminal ? 2 : 0));
   if (terminal) open_ = false;
@@ -92,7 +97,7 @@ void SequenceReplay::sample(std::size_t batch, std::vector<TransitionRef>& out, 
     const std::uint64_t g = oldest + rng_.uniformInt(size_);
     if (valid(g)) {
       const std::size_t s = slot(g);
-      TransitionRef t{g, actions_[s], rewards_[s], (flags_[s] & 2) != 0, 1};
+      TransitionRef t{g, actions_[s], rewards_[s], (flags_[s] & 2) != 0, 1, teachers_[s]};
       double sum = rewards_[s], discount = 1.0;
       // extend while the next transition of the same episode is recorded (frame g + k + 1 stored)
       while (t.steps < n_step && !t.terminal && g + t.steps + 1 < next_ && (flags_[slot(g + t.steps)] & 1)) {
@@ -151,6 +156,10 @@ void SequenceReplay::save(std::vector<TensorRecord>& out) const {
   out.push_back(raw("replay.states", DType::Float32, states_));
   out.push_back(raw("replay.rnn", DType::Float32, rnn_));
   out.push_back(raw("replay.actions", DType::Int32, actions_));
+  // int8 labels as their two's-complement bytes (−1 = 0xFF): the container has no int8 type
+  std::vector<std::uint8_t> teacher_bytes(teachers_.size());
+  if (!teachers_.empty()) std::memcpy(teacher_bytes.data(), teachers_.data(), teachers_.size());
+  out.push_back(raw("replay.teachers", DType::UInt8, teacher_bytes));
   out.push_back(raw("replay.rewards", DType::Float32, rewards_));
   out.push_back(raw("replay.flags", DType::UInt8, flags_));
   out.push_back(raw("replay.starts", DType::UInt64, starts_));
@@ -170,6 +179,17 @@ void SequenceReplay::load(const Container& c) {
   unraw(c, "replay.states", DType::Float32, states_);
   unraw(c, "replay.rnn", DType::Float32, rnn_);
   unraw(c, "replay.actions", DType::Int32, actions_);
+  if (c.find("replay.teachers")) {
+    std::vector<std::uint8_t> teacher_bytes(teachers_.size());
+    unraw(c, "replay.teachers", DType::UInt8, teacher_bytes);
+    for (std::size_t i = 0; i < teacher_bytes.size(); ++i) {
+      const auto v = static_cast<std::int8_t>(teacher_bytes[i]);
+      if (v < -1) throw FormatError("checkpoint: tensor 'replay.teachers' holds the label " + std::to_string(v));
+      teachers_[i] = v;
+    }
+  } else {
+    std::fill(teachers_.begin(), teachers_.end(), std::int8_t{-1});  // written before teacher labels
+  }
   unraw(c, "replay.rewards", DType::Float32, rewards_);
   unraw(c, "replay.flags", DType::UInt8, flags_);
   unraw(c, "replay.starts", DType::UInt64, starts_);

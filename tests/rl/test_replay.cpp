@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 using namespace drqn::rl;
@@ -51,7 +52,113 @@ void fill(SequenceReplay& r, int episodes, std::uint64_t seed) {
   }
 }
 
+// Like fill(), with a teacher label on most steps: (episode + step) % 4, none on every third.
+int teacherLabel(int episode, int step) { return step % 3 == 2 ? -1 : (episode + step) % 4; }
+void fillLabelled(SequenceReplay& r, int episodes, std::uint64_t seed) {
+  Maker m;
+  Rng rng(seed);
+  for (int e = 0; e < episodes; ++e) {
+    const int len = 1 + static_cast<int>(rng.uniformInt(9));
+    r.beginEpisode(m.make(e, 0));
+    for (int t = 0; t < len; ++t) {
+      const bool terminal = (e % 3 != 2) && t == len - 1;
+      r.append(t % 5, static_cast<float>(10 * e + t), terminal, m.make(e, t + 1), nullptr, nullptr, teacherLabel(e, t));
+    }
+  }
+}
+
+void expectSameSamples(SequenceReplay& a, SequenceReplay& b, bool same_teachers) {
+  std::vector<TransitionRef> sa, sb;
+  a.sample(500, sa, 3, 0.9);
+  b.sample(500, sb, 3, 0.9);
+  ASSERT_EQ(sa.size(), sb.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    EXPECT_EQ(sa[i].index, sb[i].index);
+    EXPECT_EQ(sa[i].action, sb[i].action);
+    EXPECT_EQ(sa[i].reward, sb[i].reward);
+    EXPECT_EQ(sa[i].terminal, sb[i].terminal);
+    EXPECT_EQ(sa[i].steps, sb[i].steps);
+    EXPECT_EQ(sb[i].teacher, same_teachers ? sa[i].teacher : -1);
+  }
+}
+
 }  // namespace
+
+TEST(Replay, TeacherLabelsAreSampledWithTheirTransitions) {
+  SequenceReplay r(config(1000, 2));
+  fillLabelled(r, 60, 3);
+  std::vector<TransitionRef> batch;
+  r.sample(2000, batch, 3, 0.9);
+  std::set<int> labels;
+  for (const auto& t : batch) {
+    const int ep = r.map(t.index)[0], step = r.map(t.index)[1];
+    EXPECT_EQ(t.teacher, teacherLabel(ep, step)) << "transition " << t.index;  // the first step's label
+    EXPECT_EQ(r.teacher(t.index), t.teacher);
+    labels.insert(t.teacher);
+  }
+  EXPECT_EQ(labels, (std::set<int>{-1, 0, 1, 2, 3}));
+  // unlabelled appends (the default) sample −1
+  SequenceReplay u(config(1000, 2));
+  fill(u, 20, 3);
+  u.sample(200, batch);
+  for (const auto& t : batch) EXPECT_EQ(t.teacher, -1);
+  // labels outside int8's non-negative range (or below −1) are refused
+  Maker m;
+  u.beginEpisode(m.make(0, 0));
+  EXPECT_THROW(u.append(0, 0.0f, false, m.make(0, 1), nullptr, nullptr, -2), Error);
+  EXPECT_THROW(u.append(0, 0.0f, false, m.make(0, 1), nullptr, nullptr, 128), Error);
+  EXPECT_NO_THROW(u.append(0, 0.0f, false, m.make(0, 1), nullptr, nullptr, 127));
+  EXPECT_EQ(u.teacher(u.totalFrames() - 2), 127);
+}
+
+TEST(Replay, TeacherLabelsRoundTripThroughACheckpoint) {
+  // a replay that wrapped around (labels of evicted frames overwritten), saved to a file
+  SequenceReplay a(config(120, 7));
+  fillLabelled(a, 40, 8);
+  ASSERT_GT(a.totalFrames(), 120u);
+  std::vector<TransitionRef> warm;
+  a.sample(10, warm);  // the sampler's state is part of the checkpoint
+  Container c;
+  c.kind = FileKind::Checkpoint;
+  a.save(c.tensors);
+  const TensorRecord* t = c.find("replay.teachers");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->dtype, DType::UInt8);
+  EXPECT_EQ(t->elements(), 120u);
+  const std::string path = std::string(DRQN_BINARY_DIR) + "/rl_test_replay_teachers.drqn";
+  writeContainer(path, c);
+  const Container back = readContainer(path, FileKind::Checkpoint);
+  std::remove(path.c_str());
+
+  SequenceReplay b(config(120, 99));  // another seed: the generator state comes from the file
+  b.load(back);
+  EXPECT_EQ(b.totalFrames(), a.totalFrames());
+  for (std::uint64_t g = a.totalFrames() - a.size(); g < a.totalFrames(); ++g) EXPECT_EQ(b.teacher(g), a.teacher(g)) << g;
+  expectSameSamples(a, b, true);
+
+  // a checkpoint written before teacher labels existed: no "replay.teachers", every label −1
+  SequenceReplay a2(config(120, 7)), old(config(120, 5));
+  fillLabelled(a2, 40, 8);
+  a2.sample(10, warm);
+  Container legacy = back;
+  legacy.tensors.erase(std::remove_if(legacy.tensors.begin(), legacy.tensors.end(),
+                                      [](const TensorRecord& r) { return r.name == "replay.teachers"; }),
+                       legacy.tensors.end());
+  ASSERT_EQ(legacy.find("replay.teachers"), nullptr);
+  old.load(legacy);
+  for (std::uint64_t g = old.totalFrames() - old.size(); g < old.totalFrames(); ++g) EXPECT_EQ(old.teacher(g), -1);
+  expectSameSamples(a2, old, false);
+
+  // a labels tensor of another size is refused
+  Container wrong = back;
+  for (auto& r : wrong.tensors)
+    if (r.name == "replay.teachers") {
+      r.data.resize(10);
+      r.shape = {10};
+    }
+  SequenceReplay w(config(120, 1));
+  EXPECT_THROW(w.load(wrong), FormatError);
+}
 
 TEST(Replay, WindowsNeverCrossEpisodes) {
   SequenceReplay r(config(1000, 1, 4));
@@ -113,7 +220,7 @@ TEST(Replay, EvictionKeepsCapacityAndDropsBrokenWindows) {
     EXPECT_GE(r.windowFrame(t.index, 3, 0), oldest);
     EXPECT_LT(t.index + 1, r.totalFrames());
   }
-  EXPECT_EQ(r.memoryBytes(), cap * (kH * kW + 2 * 4 + 4 + 4 + 1 + 8));
+  EXPECT_EQ(r.memoryBytes(), cap * (kH * kW + 2 * 4 + 4 + 1 + 4 + 1 + 8));
 }
 
 TEST(Replay, SamplingIsDeterministicPerSeed) {
@@ -150,8 +257,8 @@ TEST(Replay, BadFramesAndEmptyReplayThrow) {
 TEST(Replay, PaperCapacityMemory) {
   ReplayConfig c;  // 2e5 frames of 60x60
   SequenceReplay r(c);
-  // 3600 map bytes + 16 state + 4 action + 4 reward + 1 flags + 8 episode start per frame
-  EXPECT_EQ(r.memoryBytes(), 200000u * (3600 + 16 + 4 + 4 + 1 + 8));
+  // 3600 map bytes + 16 state + 4 action + 1 teacher + 4 reward + 1 flags + 8 episode start per frame
+  EXPECT_EQ(r.memoryBytes(), 200000u * (3600 + 16 + 4 + 1 + 4 + 1 + 8));
 }
 
 // n-step transitions against a hand-built table: a terminal episode, a timed-out one and a

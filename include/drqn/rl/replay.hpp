@@ -30,10 +30,12 @@ struct TransitionRef {
   float reward = 0;
   bool terminal = false;  ///< episode ended in a terminal state (no bootstrap); timeouts are not
   int steps = 1;          ///< frames from g to the bootstrap frame (≤ n; fewer at an episode's end)
+  int teacher = -1;       ///< the teacher's action at frame g (DQfD label), −1 when unlabelled
 };
 
 /// Ring buffer of frames. Each frame holds its map (uint8), state, the transition taken from it
-/// (action, reward, terminal) once the next frame arrives, and the global index of its episode's
+/// (action, reward, terminal, and the teacher's action when a teacher labelled it) once the next
+/// frame arrives, and the global index of its episode's
 /// first frame. A window for transition g uses frames g−history+1 … g (and g−history+2 … g+1 for
 /// the next state), indices below the episode's first frame clamped to it (the first frame
 /// repeated, as FrameHistory does at the start of an episode), so a window never crosses an
@@ -48,9 +50,11 @@ class SequenceReplay {
   /// each) when the config stores states, else null. Throws ObservationError for a bad frame.
   void beginEpisode(const Frame& first, const float* h = nullptr, const float* c = nullptr);
   /// Records the transition from the latest frame (action, reward, terminal) and the frame it
-  /// led to. Throws Error when no episode was begun or the last one ended terminal.
+  /// led to; teacher: the teacher's action at the latest frame (a demonstration label, −1 for
+  /// none, else 0 … 127). Throws Error when no episode was begun or the last one ended
+  /// terminal, or for a teacher action out of range.
   void append(int action, float reward, bool terminal, const Frame& next, const float* h = nullptr,
-              const float* c = nullptr);
+              const float* c = nullptr, int teacher = -1);
 
   /// Frames currently stored.
   std::size_t size() const { return size_; }
@@ -58,11 +62,12 @@ class SequenceReplay {
   std::uint64_t totalFrames() const { return next_; }
   /// True when transition g can be sampled (recorded, all its window frames still stored).
   bool valid(std::uint64_t g) const;
-  /// Bytes held by the buffers (maps, states, transitions, stored LSTM states).
+  /// Bytes held by the buffers (maps, states, transitions with teacher labels, stored LSTM states).
   std::size_t memoryBytes() const;
 
   /// Draws `batch` valid transitions uniformly with replacement, with the replay's own seeded
-  /// generator (deterministic per seed and call sequence). Throws Error when none is valid.
+  /// generator (deterministic per seed and call sequence), each with the teacher's action at
+  /// its first frame (TransitionRef::teacher). Throws Error when none is valid.
   /// n_step > 1: each becomes the n-step transition g → g + n (rewards summed with
   /// discount `gamma`), cut short at a terminal transition or at the last recorded frame of
   /// its episode (a timeout's last frame, or the running episode's newest).
@@ -78,9 +83,13 @@ class SequenceReplay {
   const float* storedH(std::uint64_t g) const;
   const float* storedC(std::uint64_t g) const;
 
+  /// Teacher's action recorded with transition g (−1: none).
+  int teacher(std::uint64_t g) const { return teachers_[slot(g)]; }
+
   /// Appends the stored frames and counters (for checkpoints) as tensors named "replay.*".
   void save(std::vector<TensorRecord>& out) const;
-  /// Restores save(); throws FormatError when the tensors do not fit this config.
+  /// Restores save(); throws FormatError when the tensors do not fit this config. A checkpoint
+  /// written before teacher labels existed (no "replay.teachers") loads with every label −1.
   void load(const Container& c);
 
  private:
@@ -91,6 +100,7 @@ class SequenceReplay {
   std::vector<std::uint8_t> maps_;
   std::vector<float> states_, rnn_;
   std::vector<std::int32_t> actions_;
+  std::vector<std::int8_t> teachers_;  // teacher's action per transition, −1: none
   std::vector<float> rewards_;
   std::vector<std::uint8_t> flags_;  // bit 0: transition recorded, bit 1: terminal
   std::vector<std::uint64_t> starts_;
