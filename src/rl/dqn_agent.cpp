@@ -26,7 +26,62 @@ void DqnConfig::validate() const {
   if ((stored_state || burn_in > 0) && network.lstm_hidden == 0)
     throw ConfigError("DqnConfig: stored_state / burn_in need an LSTM network");
   if (burn_in > 0 && !stored_state) throw ConfigError("DqnConfig: burn_in needs stored_state");
+  if (!(margin >= 0 && std::isfinite(margin)))
+    throw ConfigError("DqnConfig: margin must be finite and >= 0, got " + std::to_string(margin));
+  if (!(margin_weight >= 0 && std::isfinite(margin_weight)))
+    throw ConfigError("DqnConfig: margin_weight must be finite and >= 0, got " + std::to_string(margin_weight));
+  if (margin_weight_final && !(*margin_weight_final >= 0 && std::isfinite(*margin_weight_final)))
+    throw ConfigError("DqnConfig: margin_weight_final must be finite and >= 0, got " +
+                      std::to_string(*margin_weight_final));
+  if (margin_decay_updates < 0)
+    throw ConfigError("DqnConfig: margin_decay_updates must be >= 0, got " + std::to_string(margin_decay_updates));
 }
+
+double DqnConfig::marginWeight(std::int64_t updates) const {
+  const double end = margin_weight_final.value_or(margin_weight);
+  if (margin_decay_updates <= 0 || end == margin_weight) return margin_weight;
+  const double f = std::min(1.0, static_cast<double>(std::max<std::int64_t>(updates, 0)) /
+                                     static_cast<double>(margin_decay_updates));
+  return f >= 1.0 ? end : margin_weight + (end - margin_weight) * f;
+}
+
+template <typename S>
+S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq, int* labelled) {
+  const Eigen::Index A = q.rows(), B = q.cols();
+  if (static_cast<Eigen::Index>(teacher.size()) != B)
+    throw ShapeError("largeMarginLoss: " + std::to_string(teacher.size()) + " labels for " + std::to_string(B) +
+                     " columns");
+  dq.setZero(A, B);
+  if (labelled) *labelled = 0;
+  if (B == 0) return S(0);
+  S sum = 0;
+  const S inv = S(1) / static_cast<S>(B);
+  for (Eigen::Index b = 0; b < B; ++b) {
+    const int e = teacher[static_cast<std::size_t>(b)];
+    if (e == -1) continue;
+    if (e < -1 || e >= A)
+      throw Error("largeMarginLoss: teacher action " + std::to_string(e) + " outside [-1, " + std::to_string(A) + ")");
+    Eigen::Index best = 0;
+    S best_v = q(0, b) + (e == 0 ? S(0) : margin);
+    for (Eigen::Index a = 1; a < A; ++a) {
+      const S v = q(a, b) + (a == e ? S(0) : margin);
+      if (v > best_v) {
+        best_v = v;
+        best = a;
+      }
+    }
+    sum += best_v - q(e, b);
+    if (best != e) {
+      dq(best, b) += inv;
+      dq(e, b) -= inv;
+    }
+    if (labelled) ++*labelled;
+  }
+  return sum * inv;
+}
+
+template float largeMarginLoss<float>(const Matrix<float>&, const std::vector<int>&, float, Matrix<float>&, int*);
+template double largeMarginLoss<double>(const Matrix<double>&, const std::vector<int>&, double, Matrix<double>&, int*);
 
 namespace {
 ReplayConfig replayConfigOf(const DqnConfig& c) {
@@ -74,14 +129,17 @@ int DqnAgent::act(bool explore) {
   return sel_.greedy(online_);
 }
 
-void DqnAgent::observe(int action, float reward, bool terminal, const Frame& next) {
+void DqnAgent::observe(int action, float reward, bool terminal, const Frame& next, int teacher) {
   if (action < 0 || action >= config_.network.num_actions)
     throw Error("DqnAgent::observe: action " + std::to_string(action) + " out of range [0, " +
+                std::to_string(config_.network.num_actions) + ")");
+  if (teacher < -1 || teacher >= config_.network.num_actions)
+    throw Error("DqnAgent::observe: teacher action " + std::to_string(teacher) + " out of range [-1, " +
                 std::to_string(config_.network.num_actions) + ")");
   if (!std::isfinite(reward)) throw Error("DqnAgent::observe: reward is not finite");
   sel_.push(next, online_);
   replay_.append(action, reward, terminal, next, config_.stored_state ? sel_.stateH().data() : nullptr,
-                 config_.stored_state ? sel_.stateC().data() : nullptr);
+                 config_.stored_state ? sel_.stateC().data() : nullptr, teacher);
 }
 
 bool DqnAgent::canUpdate() const { return replay_.size() >= static_cast<std::size_t>(config_.batch_size); }
@@ -176,6 +234,18 @@ UpdateStats DqnAgent::update() {
                 : mseLoss<float>(pred_, y_, grad_);
   dq_.setZero(config_.network.num_actions, B);
   for (int b = 0; b < B; ++b) dq_(batch_[static_cast<std::size_t>(b)].action, b) = grad_(b);
+  // DQfD large-margin term on the labelled samples, at the window's last step like the TD loss
+  const double margin_weight = config_.marginWeight(updates_);
+  if (margin_weight > 0) {
+    teacher_.resize(static_cast<std::size_t>(B));
+    for (int b = 0; b < B; ++b) teacher_[static_cast<std::size_t>(b)] = batch_[static_cast<std::size_t>(b)].teacher;
+    st.margin_loss = largeMarginLoss<float>(ws_cur_.out, teacher_, static_cast<float>(config_.margin), dq_margin_,
+                                            &st.labelled);
+    if (st.labelled > 0) {
+      st.loss += margin_weight * st.margin_loss;
+      dq_ += static_cast<float>(margin_weight) * dq_margin_;
+    }
+  }
   online_.zeroGrad();
   online_.backward(ws_cur_, dq_);
   const auto params = online_.parameters();

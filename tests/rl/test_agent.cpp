@@ -1,5 +1,8 @@
-// Double DQN / DRQN agent: targets by hand, a gridworld, a memory task, checkpoints, bad input.
+// Double DQN / DRQN agent: targets by hand, a gridworld, a memory task, checkpoints, bad input,
+// DQfD's large-margin loss (values by hand, gradient, learning the teacher's actions).
 #include "drqn/rl/dqn_agent.hpp"
+
+#include "gradcheck.hpp"
 
 #include <gtest/gtest.h>
 
@@ -150,7 +153,290 @@ double trainMemory(DqnAgent& agent, int episodes, std::uint64_t env_seed) {
   return static_cast<double>(wins) / n;
 }
 
+// Memory-task episodes with fixed actions (drawn from `seed`, not from the agent), each step
+// labelled with the teacher's action `cue` when `label` (the right answer at the last step).
+void feedMemory(DqnAgent& agent, int episodes, std::uint64_t seed, bool label, float reward_scale = 1.0f) {
+  Memory env(seed);
+  Rng actions(seed + 77);
+  for (int e = 0; e < episodes; ++e) {
+    agent.beginEpisode(env.reset());
+    bool done = false;
+    while (!done) {
+      const int a = static_cast<int>(actions.uniformInt(2));
+      const int cue = env.cue;
+      const float r = env.step(a, done);
+      agent.observe(a, reward_scale * r, done, env.frame(), label ? cue : -1);
+    }
+  }
+}
+
+// Greedy actions equal to the cue on every step of `episodes` test episodes.
+double teacherAgreement(DqnAgent& agent, int episodes, std::uint64_t seed) {
+  Memory env(seed);
+  int same = 0, steps = 0;
+  for (int e = 0; e < episodes; ++e) {
+    agent.beginEpisode(env.reset());
+    bool done = false;
+    while (!done) {
+      const int a = agent.act(false);
+      same += a == env.cue;
+      ++steps;
+      const float r = env.step(a, done);
+      agent.observe(a, r, done, env.frame());
+    }
+  }
+  return static_cast<double>(same) / steps;
+}
+
+void expectSameParameters(const DqnAgent& a, const DqnAgent& b) {
+  auto pa = const_cast<DqnAgent&>(a).online().parameters();
+  auto pb = const_cast<DqnAgent&>(b).online().parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_EQ(pa[i]->value, pb[i]->value) << pa[i]->name;
+}
+
 }  // namespace
+
+TEST(LargeMargin, ValuesByHand) {
+  Matrix<double> q(3, 1), dq;
+  q << 1, 2, 0.5;
+  int n = -1;
+  // max(1 + 0, 2 + 0.8, 0.5 + 0.8) − 1
+  EXPECT_DOUBLE_EQ(largeMarginLoss<double>(q, {0}, 0.8, dq, &n), 1.8);
+  EXPECT_EQ(n, 1);
+  EXPECT_EQ(dq(0, 0), -1.0);
+  EXPECT_EQ(dq(1, 0), 1.0);
+  EXPECT_EQ(dq(2, 0), 0.0);
+  // teacher's action 1: max(1.8, 2, 1.3) − 2 = 0, no gradient
+  EXPECT_EQ(largeMarginLoss<double>(q, {1}, 0.8, dq), 0.0);
+  EXPECT_EQ(dq.cwiseAbs().sum(), 0.0);
+  // the teacher's action already best by more than the margin: 0
+  q << 3, 2, 0.5;
+  EXPECT_EQ(largeMarginLoss<double>(q, {0}, 0.8, dq), 0.0);
+  EXPECT_EQ(dq.cwiseAbs().sum(), 0.0);
+  // best, but by less than the margin: max(3, 2.5 + 0.8, 0.8) − 3
+  q << 3, 2.5, 0;
+  EXPECT_DOUBLE_EQ(largeMarginLoss<double>(q, {0}, 0.8, dq), 0.3);
+  // margin 0: how far the best action leads the teacher's
+  EXPECT_DOUBLE_EQ(largeMarginLoss<double>(q, {2}, 0.0, dq), 3.0);
+  // a batch: the mean over all columns, unlabelled ones adding nothing
+  Matrix<float> qb(3, 3), dqb;
+  qb << 1, 7, 3,  //
+      2, 7, 2,    //
+      0.5f, 7, 0;
+  EXPECT_FLOAT_EQ(largeMarginLoss<float>(qb, {0, -1, 0}, 0.8f, dqb, &n), (1.8f + 0.0f + 0.0f) / 3);
+  EXPECT_EQ(n, 2);
+  EXPECT_FLOAT_EQ(dqb(1, 0), 1.0f / 3);
+  EXPECT_FLOAT_EQ(dqb(0, 0), -1.0f / 3);
+  EXPECT_EQ(dqb.col(1).cwiseAbs().sum(), 0.0f);
+  EXPECT_FLOAT_EQ(largeMarginLoss<float>(qb, {-1, -1, -1}, 0.8f, dqb, &n), 0.0f);
+  EXPECT_EQ(n, 0);
+  EXPECT_THROW(largeMarginLoss<float>(qb, {0, 3, -1}, 0.8f, dqb), Error);
+  EXPECT_THROW(largeMarginLoss<float>(qb, {0, -2, -1}, 0.8f, dqb), Error);
+  EXPECT_THROW(largeMarginLoss<float>(qb, {0, 1}, 0.8f, dqb), ShapeError);
+}
+
+TEST(LargeMargin, GradientMatchesCentralDifferences) {
+  using drqn::rl::test::Md;
+  Rng rng(21);
+  const int A = 5, B = 8;
+  Md q = drqn::rl::test::randomMatrix(A, B, rng);
+  std::vector<int> teacher(B);
+  for (int b = 0; b < B; ++b) teacher[static_cast<std::size_t>(b)] = b % 4 == 3 ? -1 : static_cast<int>(rng.uniformInt(A));
+  q(teacher[0], 0) += 3.0;  // one column where the teacher's action already leads by the margin
+  Md dq, dq2;
+  auto loss = [&] { return largeMarginLoss<double>(q, teacher, 0.4, dq2); };
+  const double l = largeMarginLoss<double>(q, teacher, 0.4, dq);
+  EXPECT_GT(l, 0.0);
+  EXPECT_EQ(dq.col(0).cwiseAbs().sum(), 0.0);
+  EXPECT_GT(dq.cwiseAbs().sum(), 0.0);
+  EXPECT_LT(drqn::rl::test::checkGradient(q, dq, loss, rng), 1e-8);
+
+  // through a DRQN (the recurrent agent's loss is on the window's last step): d loss / d params
+  NetworkConfig n = memoryConfig(true, 1).network;
+  Network<double> net(n, 3);
+  const int Bn = 4, T = n.unroll;
+  Workspace<double> ws;
+  ws.resizeInput(n.frames_per_step * n.map_height * n.map_width, n.state_dim, T, Bn);
+  ws.maps = (drqn::rl::test::randomMatrix(ws.maps.rows(), ws.maps.cols(), rng).array() + 1.0) / 2.0;
+  ws.states = drqn::rl::test::randomMatrix(ws.states.rows(), ws.states.cols(), rng);
+  const std::vector<int> tn{1, -1, 0, 1};
+  auto net_loss = [&] {
+    Workspace<double> w2;
+    net.forward(ws.maps, ws.states, Bn, w2);
+    Md d;
+    return largeMarginLoss<double>(w2.out, tn, 0.8, d);
+  };
+  net.zeroGrad();
+  net.forward(ws, Bn);
+  ASSERT_EQ(ws.out.cols(), Bn);
+  Md dqn;
+  EXPECT_GT(largeMarginLoss<double>(ws.out, tn, 0.8, dqn), 0.0);
+  net.backward(ws, dqn);
+  for (auto* p : net.parameters()) {
+    SCOPED_TRACE(p->name);
+    EXPECT_LT(drqn::rl::test::checkGradient(p->value, p->grad, net_loss, rng, 20), 1e-4);
+  }
+}
+
+TEST(LargeMargin, MarginAloneTeachesAFixedBatch) {
+  // Only the margin term, on 8 fixed inputs with the teacher's actions drawn at random: Adam on
+  // J_E makes the greedy action the teacher's on every one of them.
+  NetworkConfig n = memoryConfig(true, 1).network;
+  n.num_actions = 4;
+  Network<float> net(n, 7);
+  Optimizer opt(OptimizerConfig{});
+  Rng rng(5);
+  const int B = 8;
+  Workspace<float> ws;
+  ws.resizeInput(n.frames_per_step * n.map_height * n.map_width, n.state_dim, n.unroll, B);
+  for (Eigen::Index i = 0; i < ws.maps.size(); ++i) ws.maps.data()[i] = static_cast<float>(rng.uniformInt(2));
+  for (Eigen::Index i = 0; i < ws.states.size(); ++i) ws.states.data()[i] = static_cast<float>(rng.uniform());
+  std::vector<int> teacher(B);
+  for (auto& t : teacher) t = static_cast<int>(rng.uniformInt(4));
+  Matrix<float> dq;
+  float first = 0, last = 0;
+  for (int it = 0; it < 300; ++it) {
+    net.zeroGrad();
+    net.forward(ws, B);
+    last = largeMarginLoss<float>(ws.out, teacher, 0.8f, dq);
+    if (it == 0) first = last;
+    net.backward(ws, dq);
+    opt.step(net.parameters());
+  }
+  EXPECT_GT(first, 0.3f);
+  EXPECT_LT(last, 0.02f);  // (nearly) every teacher action leads by the margin
+  net.forward(ws, B);
+  for (int b = 0; b < B; ++b) {
+    Eigen::Index a = 0;
+    ws.out.col(b).maxCoeff(&a);
+    EXPECT_EQ(a, teacher[static_cast<std::size_t>(b)]) << "sample " << b;
+  }
+}
+
+TEST(DqnAgent, MarginWeightFadesLinearly) {
+  DqnConfig c;
+  EXPECT_EQ(c.margin, 0.8);
+  EXPECT_EQ(c.margin_weight, 0.0);
+  EXPECT_EQ(c.marginWeight(0), 0.0);
+  c.margin_weight = 1.0;
+  EXPECT_EQ(c.marginWeight(12345), 1.0);  // no final weight: constant
+  c.margin_decay_updates = 100;
+  EXPECT_EQ(c.marginWeight(50), 1.0);
+  c.margin_weight_final = 0.2;
+  EXPECT_EQ(c.marginWeight(0), 1.0);
+  EXPECT_NEAR(c.marginWeight(50), 0.6, 1e-12);
+  EXPECT_NEAR(c.marginWeight(75), 0.4, 1e-12);
+  EXPECT_EQ(c.marginWeight(100), 0.2);
+  EXPECT_EQ(c.marginWeight(1000), 0.2);
+  c.margin_decay_updates = 0;  // 0: constant start weight
+  EXPECT_EQ(c.marginWeight(1000), 1.0);
+  EXPECT_NO_THROW(c.validate());
+  c.margin_weight = -1;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c.margin_weight = 1;
+  c.margin = -0.1;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c.margin = 0.8;
+  c.margin_weight_final = -0.5;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c.margin_weight_final = 0.0;
+  c.margin_decay_updates = -1;
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+TEST(DqnAgent, ZeroMarginWeightLeavesTheUpdateBitIdentical) {
+  // Same seed, same steps and so the same batches: labels in the replay and the margin keys set
+  // with weight 0 change nothing in the update; a positive weight does.
+  for (const bool stored : {false, true}) {
+    SCOPED_TRACE(stored ? "stored state, burn-in 2" : "zero-state windows");
+    DqnConfig c = memoryConfig(true, 8);
+    c.batch_size = 16;
+    c.n_step = 2;
+    if (stored) {
+      c.stored_state = true;
+      c.burn_in = 2;
+    }
+    DqnConfig zero = c;
+    zero.margin = 0.5;
+    zero.margin_weight = 0.0;
+    zero.margin_weight_final = 0.0;
+    zero.margin_decay_updates = 10;
+    DqnConfig on = c;
+    on.margin_weight = 1.0;
+    DqnAgent plain(c), labelled(zero), margin(on);
+    feedMemory(plain, 30, 4, false);
+    feedMemory(labelled, 30, 4, true);
+    feedMemory(margin, 30, 4, true);
+    for (int i = 0; i < 20; ++i) {
+      const UpdateStats sp = plain.update(), sl = labelled.update(), sm = margin.update();
+      EXPECT_EQ(sp.loss, sl.loss);
+      EXPECT_EQ(sp.grad_norm, sl.grad_norm);
+      EXPECT_EQ(sp.mean_q, sl.mean_q);
+      EXPECT_EQ(sl.margin_loss, 0.0);
+      EXPECT_EQ(sl.labelled, 0);
+      EXPECT_EQ(sm.labelled, 16);  // every step of these episodes is labelled
+      EXPECT_GT(sm.margin_loss, 0.0);
+    }
+    expectSameParameters(plain, labelled);
+    const auto pp = plain.online().parameters();
+    const auto pm = margin.online().parameters();
+    double diff = 0;
+    for (std::size_t i = 0; i < pp.size(); ++i) diff += (pp[i]->value - pm[i]->value).cwiseAbs().sum();
+    EXPECT_GT(diff, 0.0);
+  }
+}
+
+TEST(DqnAgent, MarginLossMakesTheGreedyActionTheTeachers) {
+  // A recurrent agent trained on labelled memory-task episodes with all rewards 0 (TD targets
+  // 0 for γ = 0): after a few hundred updates the greedy action is the teacher's (the cue seen
+  // two steps earlier) on every step, which is also the task's answer.
+  DqnConfig c = memoryConfig(true, 9);
+  c.gamma = 0.0;
+  c.margin_weight = 1.0;
+  DqnAgent agent(c);
+  feedMemory(agent, 40, 6, true, 0.0f);
+  UpdateStats st;
+  for (int i = 0; i < 300; ++i) st = agent.update();
+  EXPECT_LT(st.margin_loss, 0.05);
+  EXPECT_EQ(teacherAgreement(agent, 50, 31), 1.0);
+}
+
+TEST(DqnAgent, CheckpointWithTeacherLabelsResumesExactly) {
+  DqnConfig c = memoryConfig(true, 10);
+  c.batch_size = 16;
+  c.margin_weight = 1.0;
+  c.margin_weight_final = 0.1;
+  c.margin_decay_updates = 40;
+  DqnAgent a(c);
+  feedMemory(a, 30, 2, true);
+  for (int i = 0; i < 10; ++i) a.update();
+  const std::string path = tempPath("ckpt_teacher.drqn");
+  a.saveCheckpoint(path);
+  DqnAgent b(c);
+  b.loadCheckpoint(path);
+  std::remove(path.c_str());
+  const auto& ra = a.replay();
+  for (std::uint64_t g = 0; g + 1 < ra.totalFrames(); ++g) EXPECT_EQ(b.replay().teacher(g), ra.teacher(g)) << g;
+  EXPECT_EQ(b.updates(), a.updates());
+  for (int i = 0; i < 5; ++i) {
+    const UpdateStats sa = a.update(), sb = b.update();
+    EXPECT_EQ(sa.loss, sb.loss);
+    EXPECT_EQ(sa.margin_loss, sb.margin_loss);
+    EXPECT_GT(sa.margin_loss, 0.0);
+  }
+  expectSameParameters(a, b);
+}
+
+TEST(DqnAgent, TeacherActionOutOfRangeThrows) {
+  DqnAgent agent(memoryConfig(true, 1));
+  Memory env(1);
+  agent.beginEpisode(env.reset());
+  EXPECT_THROW(agent.observe(0, 0.0f, false, env.frame(), 2), Error);
+  EXPECT_THROW(agent.observe(0, 0.0f, false, env.frame(), -2), Error);
+  EXPECT_NO_THROW(agent.observe(0, 0.0f, false, env.frame(), 1));
+  EXPECT_NO_THROW(agent.observe(0, 0.0f, false, env.frame(), -1));
+}
 
 TEST(DqnAgent, DoubleQTargetsByHand) {
   // 3 actions, batch 3: online picks the argmax, the target network values it.

@@ -8,6 +8,7 @@
 #include "drqn/rl/replay.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,9 +40,20 @@ struct DqnConfig {
   /// `burn_in` steps run without gradient. false: the paper's zero-state windows.
   bool stored_state = false;
   int burn_in = 0;
+  /// DQfD's large-margin loss (Hester et al. 2018) on the steps a teacher labelled:
+  /// J_E = max_a [Q(s, a) + l(a_E, a)] − Q(s, a_E), l = `margin` for a ≠ a_E and 0 for a_E,
+  /// added to the TD loss with weight marginWeight(updates) (largeMarginLoss()). The weight
+  /// fades linearly from margin_weight to margin_weight_final over margin_decay_updates
+  /// updates (0: constant margin_weight). margin_weight 0: off (the update is the plain TD one).
+  double margin = 0.8;
+  double margin_weight = 0.0;
+  std::optional<double> margin_weight_final;  ///< unset: margin_weight
+  std::int64_t margin_decay_updates = 0;
   std::uint64_t seed = 0;
   /// Throws ConfigError naming the first bad value.
   void validate() const;
+  /// Weight of the large-margin loss in the update that follows `updates` updates.
+  double marginWeight(std::int64_t updates) const;
 };
 
 /// Diagnostics of one update.
@@ -49,7 +61,20 @@ struct UpdateStats {
   double loss = 0;
   double grad_norm = 0;  ///< before clipping
   double mean_q = 0;     ///< mean Q(s, a) of the sampled actions
+  double margin_loss = 0;  ///< large-margin loss J_E averaged over the batch (0 when its weight is 0)
+  int labelled = 0;        ///< samples of the batch with a teacher label (counted when the weight is > 0)
 };
+
+/// DQfD large-margin loss over the labelled columns of q (A, B), averaged over all B columns:
+///   L = (1/B) Σ_{b: teacher_b ≥ 0} [max_a (q(a, b) + margin·[a ≠ teacher_b]) − q(teacher_b, b)]
+/// (teacher_b = −1: no label, no loss). Writes dL/dq into dq (A, B): +1/B at the maximising
+/// action, −1/B at the teacher's (nothing when the teacher's action is the maximiser, i.e. it
+/// leads every other action by at least the margin). Ties go to the lowest action index.
+/// `labelled` (optional) receives the number of labelled columns. Throws ShapeError when
+/// teacher.size() != B and Error for a label outside [−1, A).
+template <typename S>
+S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq,
+                  int* labelled = nullptr);
 
 /// The learning agent. Typical loop (the driver's):
 ///   agent.beginEpisode(f0);
@@ -68,7 +93,9 @@ class DqnAgent {
   /// Records the transition (last frame, action, reward, terminal flag, next frame) in the
   /// replay and pushes the next frame into the history. terminal: success or collision (no
   /// bootstrap); a timeout is not terminal — start the next episode with beginEpisode().
-  void observe(int action, float reward, bool terminal, const Frame& next);
+  /// teacher: the teacher's action at the last frame (a label for the large-margin loss), −1
+  /// for none; throws Error outside [−1, num_actions).
+  void observe(int action, float reward, bool terminal, const Frame& next, int teacher = -1);
   /// True once the replay holds at least batch_size frames.
   bool canUpdate() const;
   /// One gradient step on a sampled minibatch. Throws Error if the replay is empty.
@@ -115,8 +142,9 @@ class DqnAgent {
   Rng rng_;
   std::int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
   std::vector<TransitionRef> batch_;
+  std::vector<int> teacher_;
   Workspace<float> ws_cur_, ws_next_, ws_tgt_, ws_burn_;
-  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_;
+  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_, dq_margin_;
   Vector<float> y_, pred_, grad_;
 };
 
