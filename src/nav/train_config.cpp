@@ -2,6 +2,7 @@
 
 #include "drqn/nav/policy.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -98,6 +99,11 @@ void TrainConfig::validate() const {
   if (!(a.grad_clip >= 0)) bad("agent.grad_clip", "must be >= 0");
   if (a.burn_in < 0) bad("agent.burn_in", "must be >= 0");
   if (a.n_step < 1) bad("agent.n_step", "must be >= 1");
+  if (!(a.margin >= 0 && std::isfinite(a.margin))) bad("agent.margin", "must be finite and >= 0");
+  if (!(a.margin_weight >= 0 && std::isfinite(a.margin_weight))) bad("agent.margin_weight", "must be finite and >= 0");
+  if (a.margin_weight_final && !(*a.margin_weight_final >= 0 && std::isfinite(*a.margin_weight_final)))
+    bad("agent.margin_weight_final", "must be finite and >= 0");
+  if (a.margin_decay_updates < 0) bad("agent.margin_decay_updates", "must be >= 0 (0: constant margin_weight)");
   const auto& t = train;
   if (t.total_env_steps < 1) bad("train.total_env_steps", "must be >= 1");
   if (t.num_envs < 1) bad("train.num_envs", "must be >= 1");
@@ -195,7 +201,8 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   const YAML::Node a = root["agent"];
   checkKeys(a, "agent", {"optimizer", "learning_rate", "gamma", "batch_size", "replay_capacity",
                          "target_period", "tau", "epsilon_start", "epsilon_end", "epsilon_decay_steps",
-                         "double_q", "loss", "huber_delta", "grad_clip", "stored_state", "burn_in", "n_step"});
+                         "double_q", "loss", "huber_delta", "grad_clip", "stored_state", "burn_in", "n_step",
+                         "margin", "margin_weight", "margin_weight_final", "margin_decay_updates"});
   std::string optimizer = "adam", loss = "huber";
   read(a, "agent", "optimizer", optimizer);
   if (optimizer == "adam") {
@@ -228,6 +235,14 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(a, "agent", "stored_state", c.agent.stored_state);
   read(a, "agent", "burn_in", c.agent.burn_in);
   read(a, "agent", "n_step", c.agent.n_step);
+  read(a, "agent", "margin", c.agent.margin);
+  read(a, "agent", "margin_weight", c.agent.margin_weight);
+  if (a && a["margin_weight_final"]) {
+    double final_weight = 0;
+    read(a, "agent", "margin_weight_final", final_weight);
+    c.agent.margin_weight_final = final_weight;
+  }
+  read(a, "agent", "margin_decay_updates", c.agent.margin_decay_updates);
 
   const YAML::Node p = root["ppo"];
   checkKeys(p, "ppo", {"optimizer", "learning_rate", "gamma", "gae_lambda", "clip", "value_coef", "entropy_coef",
@@ -400,6 +415,10 @@ YAML::Node TrainConfig::toYaml() const {
   a["stored_state"] = agent.stored_state;
   a["burn_in"] = agent.burn_in;
   a["n_step"] = agent.n_step;
+  a["margin"] = agent.margin;
+  a["margin_weight"] = agent.margin_weight;
+  if (agent.margin_weight_final) a["margin_weight_final"] = *agent.margin_weight_final;
+  a["margin_decay_updates"] = agent.margin_decay_updates;
   if (!isPpo()) root["agent"] = a;
   YAML::Node t;
   t["total_env_steps"] = train.total_env_steps;

@@ -233,6 +233,35 @@ std::string message(const std::string& yaml) {
   return "no error";
 }
 
+TEST(Configs, MarginLossKeysAreReadAndValidatedByName) {
+  // defaults: off, DQfD's margin, no fade
+  const TrainConfig d = TrainConfig::fromYaml(YAML::Load("{}"));
+  EXPECT_EQ(d.agent.margin, 0.8);
+  EXPECT_EQ(d.agent.margin_weight, 0.0);
+  EXPECT_FALSE(d.agent.margin_weight_final.has_value());
+  EXPECT_EQ(d.agent.margin_decay_updates, 0);
+  const TrainConfig c = TrainConfig::fromYaml(YAML::Load(
+      "{agent: {margin: 0.5, margin_weight: 1.0, margin_weight_final: 0.1, margin_decay_updates: 20000}}"));
+  EXPECT_EQ(c.agent.margin, 0.5);
+  EXPECT_EQ(c.agent.margin_weight, 1.0);
+  ASSERT_TRUE(c.agent.margin_weight_final.has_value());
+  EXPECT_EQ(*c.agent.margin_weight_final, 0.1);
+  EXPECT_EQ(c.agent.margin_decay_updates, 20000);
+  EXPECT_NEAR(c.agent.marginWeight(10000), 0.55, 1e-12);
+  // the resolved configuration reads back the same, with and without the final weight
+  for (const TrainConfig* t : {&d, &c}) {
+    const TrainConfig again = TrainConfig::fromYaml(t->toYaml());
+    EXPECT_EQ(YAML::Dump(again.toYaml()), YAML::Dump(t->toYaml()));
+    EXPECT_EQ(again.agent.margin_weight_final, t->agent.margin_weight_final);
+  }
+  EXPECT_NE(message("{agent: {margin: -0.1}}").find("agent.margin:"), std::string::npos);
+  EXPECT_NE(message("{agent: {margin_weight: -1}}").find("agent.margin_weight:"), std::string::npos);
+  EXPECT_NE(message("{agent: {margin_weight_final: -1}}").find("agent.margin_weight_final"), std::string::npos);
+  EXPECT_NE(message("{agent: {margin_decay_updates: -5}}").find("agent.margin_decay_updates"), std::string::npos);
+  EXPECT_NE(message("{agent: {margin_weight: high}}").find("agent.margin_weight"), std::string::npos);
+  EXPECT_NE(message("{agent: {margin_wieght: 1}}").find("agent.margin_wieght"), std::string::npos);
+}
+
 TEST(Configs, FineWaypointsAreForEvaluationOnly) {
   EXPECT_NE(message("{waypoints: {enabled: true, fine: true}}").find("waypoints.fine"), std::string::npos);
 }
