@@ -197,7 +197,7 @@ void expectSameParameters(const DqnAgent& a, const DqnAgent& b) {
 
 }  // namespace
 
-TEST(LargeMargin, ValuesByHand) {
+TEST(DqnAgentMargin, ValuesByHand) {
   Matrix<double> q(3, 1), dq;
   q << 1, 2, 0.5;
   int n = -1;
@@ -236,7 +236,7 @@ TEST(LargeMargin, ValuesByHand) {
   EXPECT_THROW(largeMarginLoss<float>(qb, {0, 1}, 0.8f, dqb), ShapeError);
 }
 
-TEST(LargeMargin, GradientMatchesCentralDifferences) {
+TEST(DqnAgentMargin, GradientMatchesCentralDifferences) {
   using drqn::rl::test::Md;
   Rng rng(21);
   const int A = 5, B = 8;
@@ -279,7 +279,7 @@ TEST(LargeMargin, GradientMatchesCentralDifferences) {
   }
 }
 
-TEST(LargeMargin, MarginAloneTeachesAFixedBatch) {
+TEST(DqnAgentMargin, MarginAloneTeachesAFixedBatch) {
   // Only the margin term, on 8 fixed inputs with the teacher's actions drawn at random: Adam on
   // J_E makes the greedy action the teacher's on every one of them.
   NetworkConfig n = memoryConfig(true, 1).network;
