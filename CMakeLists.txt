@@ -49,6 +49,7 @@ install(TARGETS drqn_pcl_deps EXPORT drqnTargets)
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/drqn/version.hpp @ONLY)
 
 # ---- modules: one target each, one folder each ------------------------------------------------
+add_subdirectory(src/core)  # header-only, needed by every module
 set(DRQN_MODULES pointcloud costmap rl sim nav)
 set(DRQN_ENABLE_MODULES "${DRQN_MODULES}" CACHE STRING
     "Modules to build (a subset speeds up work on one module; dependants need their deps)")

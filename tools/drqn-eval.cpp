@@ -3,7 +3,7 @@
 #include "drqn/nav/controller.hpp"
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/nav/scan.hpp"
 #include "drqn/nav/waypoint.hpp"
@@ -120,8 +120,8 @@ int main(int argc, char** argv) {
         const std::size_t eq = a.find('=');
         if (eq == std::string::npos) throw nav::Error("--set '" + a + "': expected env.key=value");
         try {
-          nav::keys::assign(env_sets, a.substr(4, eq - 4), a.substr(eq + 1));
-        } catch (const nav::keys::KeyError& e) {
+          core::keys::assign(env_sets, a.substr(4, eq - 4), a.substr(eq + 1));
+        } catch (const core::keys::KeyError& e) {
           throw nav::Error("--set " + a + ": " + e.what());
         }
       } else {
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
     }
     sim::EnvConfig base;
     try {
-      base = sim::EnvConfig::fromYaml(nav::keys::merge(env_node, env_sets), base_dir);
+      base = sim::EnvConfig::fromYaml(core::keys::merge(env_node, env_sets), base_dir);
     } catch (const std::exception& e) {
       throw nav::Error((config_path.empty() ? std::string("environment") : config_path) + ": " + e.what());
     }
@@ -259,19 +259,19 @@ int main(int argc, char** argv) {
         } else {
           failures_csv += ",,,,";
         }
-        const int last = r.fallback.empty() ? 0 : r.fallback.back();
-        failures_csv += std::string(",") + (last == 3 ? "scan" : last == 2 ? "tracker" : last == 1 ? "fallback" : "policy") + "," +
+        const nav::Driver last = r.drivers.empty() ? nav::Driver::Policy : r.drivers.back();
+        failures_csv += std::string(",") + nav::toString(last) + "," +
                         std::to_string(r.fallbackSteps() - r.trackerSteps()) + "," + std::to_string(r.trackerSteps()) +
                         "," + goalDistance(r) + "\n";
       }
       if (recovery_config.enabled || tracker_config.enabled || scan_config.enabled) {
-        // Steps and mean commanded forward speed by who drove (EpisodeResult::fallback's values:
-        // policy, recovery fallback, tracker, scan); the shares of all steps follow from them.
+        // Steps and mean commanded forward speed by who drove (nav::Driver: policy, recovery
+        // fallback, tracker, scan); the shares of all steps follow from them.
         double speed[4] = {0, 0, 0, 0};
         long count[4] = {0, 0, 0, 0};
         for (const auto& r : results) {
-          for (std::size_t k = 0; k < r.actions.size() && k < r.fallback.size(); ++k) {
-            const int who = r.fallback[k] <= 3 ? r.fallback[k] : 0;
+          for (std::size_t k = 0; k < r.actions.size() && k < r.drivers.size(); ++k) {
+            const int who = static_cast<int>(r.drivers[k]);
             speed[who] += sim::actionVelocity(r.actions[k]).v_mps;
             ++count[who];
           }
@@ -311,8 +311,8 @@ int main(int argc, char** argv) {
           sim::TopViewOptions view;
           view.trajectory = r.trajectory;
           if (r.fallbackSteps() > 0) {
-            view.highlight_steps = r.fallback;
-            for (auto& f : view.highlight_steps) f = f == 1 || f == 2;  // not the scan's turns
+            for (nav::Driver d : r.drivers)  // not the scan's turns
+              view.highlight_steps.push_back(d == nav::Driver::Fallback || d == nav::Driver::Tracker);
           }
           view.camera = t.env.camera;
           for (int k = 0; k < static_cast<int>(r.trajectory.size()); k += 10) view.frustum_steps.push_back(k);

@@ -7,6 +7,8 @@
        doc="trained model file (docs/model-format.md)"/>
   <arg name="config" default=""
        doc="Navigator YAML (camera intrinsics and mount, robot, filters, costmap, limits); empty: the defaults, a Kinect v1 at 640x480, 0.60 m up, pitched down 5 degrees, the outlier rescue 2, controller: model (docs/controller.md)"/>
+  <arg name="controller" default=""
+       doc="none | hybrid | model | FILE.yaml (docs/controller.md); empty: the config's controller"/>
   <arg name="cloud_topic" default="camera/depth/points"
        doc="sensor_msgs/PointCloud2 in the camera's optical frame"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry"/>
@@ -23,6 +25,7 @@
         required="true">
     <param name="model" value="$(arg model)"/>
     <param name="config" value="$(arg config)"/>
+    <param name="controller" value="$(arg controller)"/>
     <param name="cloud_topic" value="$(arg cloud_topic)"/>
     <param name="odom_topic" value="$(arg odom_topic)"/>
     <param name="goal_topic" value="$(arg goal_topic)"/>

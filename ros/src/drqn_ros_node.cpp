@@ -30,6 +30,7 @@ namespace {
 struct NodeParams {
   std::string model;                   ///< ~model: model file (required)
   std::string config;                  ///< ~config: Navigator YAML; empty = the defaults
+  std::string controller;              ///< ~controller: none | hybrid | model | FILE.yaml; empty = the config's
   std::string cloud_topic = "camera/depth/points";
   std::string odom_topic = "odom";
   std::string goal_topic = "move_base_simple/goal";
@@ -47,6 +48,7 @@ struct NodeParams {
     NodeParams p;
     pnh.param("model", p.model, p.model);
     pnh.param("config", p.config, p.config);
+    pnh.param("controller", p.controller, p.controller);
     pnh.param("cloud_topic", p.cloud_topic, p.cloud_topic);
     pnh.param("odom_topic", p.odom_topic, p.odom_topic);
     pnh.param("goal_topic", p.goal_topic, p.goal_topic);
@@ -72,8 +74,18 @@ struct NodeParams {
   }
 };
 
-NavigatorConfig loadConfig(const std::string& path) {
-  return path.empty() ? NavigatorConfig{} : NavigatorConfig::load(path);
+/// The Navigator's YAML (or the defaults) with ~controller, when set, in place of its controller.
+NavigatorConfig loadConfig(const std::string& path, const std::string& controller) {
+  NavigatorConfig c = path.empty() ? NavigatorConfig{} : NavigatorConfig::load(path);
+  if (controller.empty()) return c;
+  c.controller_from_model = controller == "model";
+  try {
+    if (!c.controller_from_model) c.controller = nav::ControllerConfig::load(controller);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("parameter ~controller: " + std::string(e.what()));
+  }
+  c.validate();
+  return c;
 }
 
 /// A double that reads back exactly (17 significant digits).
@@ -100,7 +112,7 @@ class NavigatorNode {
  public:
   NavigatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& params)
       : params_(params),
-        navigator_(params.model, loadConfig(params.config)),
+        navigator_(params.model, loadConfig(params.config, params.controller)),
         gate_(params.update_period > 0.0 ? params.update_period : navigator_.config().period_s,
               params.period_tolerance),
         odometry_(std::max(2.0, 4.0 * navigator_.config().stale_odometry_s)) {
@@ -123,6 +135,7 @@ class NavigatorNode {
     const NavigatorConfig& c = navigator_.config();
     ROS_INFO_STREAM("drqn_ros_node: model " << params_.model << ", config "
                     << (params_.config.empty() ? std::string("(defaults)") : params_.config)
+                    << (params_.controller.empty() ? std::string() : ", controller " + params_.controller)
                     << "; camera " << c.intrinsics.width << "x" << c.intrinsics.height
                     << ", update period " << gate_.period() << " s; clouds on "
                     << cloud_sub_.getTopic() << ", odometry on " << odom_sub_.getTopic()

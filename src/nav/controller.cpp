@@ -1,7 +1,7 @@
 #include "drqn/nav/controller.hpp"
 
 #include "drqn/nav/dwa.hpp"
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/env.hpp"
 
@@ -45,11 +45,11 @@ void ControllerConfig::merge(const YAML::Node& node, const std::string& where) {
   if (node.IsMap() && node["controller"] && node.size() != 1) {
     for (const auto& kv : node)
       if (kv.first.Scalar() != "controller")
-        throw Error(where + ": unknown key '" + kv.first.Scalar() + "'" + keys::lineOf(kv.first) +
+        throw Error(where + ": unknown key '" + kv.first.Scalar() + "'" + core::keys::lineOf(kv.first) +
                     " beside 'controller'");
   }
   if (root.IsNull()) return;
-  if (!root.IsMap()) throw Error(where + ": controller: expected a map" + keys::lineOf(root));
+  if (!root.IsMap()) throw Error(where + ": controller: expected a map" + core::keys::lineOf(root));
   ControllerConfig next = *this;
   try {
     for (const auto& kv : root) {
@@ -58,14 +58,14 @@ void ControllerConfig::merge(const YAML::Node& node, const std::string& where) {
       forEachSection(next, [&](const char* name, auto& part) {
         if (section != name) return;
         known = true;
-        keys::read(kv.second, std::string("controller.") + name, part);
+        core::keys::read(kv.second, std::string("controller.") + name, part);
       });
       if (!known)
-        throw keys::KeyError("controller: unknown section '" + section + "'" + keys::lineOf(kv.first) +
+        throw core::keys::KeyError("controller: unknown section '" + section + "'" + core::keys::lineOf(kv.first) +
                              "; known sections: planner, tracker, recovery, scan, shield");
     }
     next.validate();
-  } catch (const keys::KeyError& e) {
+  } catch (const core::keys::KeyError& e) {
     throw Error(where + ": " + e.what());
   } catch (const Error& e) {
     throw Error(where + ": " + e.what());
@@ -84,8 +84,8 @@ void ControllerConfig::set(const std::string& assignment) {
                 ".enabled=true)");
   YAML::Node node(YAML::NodeType::Map);
   try {
-    keys::assign(node, path, assignment.substr(eq + 1));
-  } catch (const keys::KeyError& e) {
+    core::keys::assign(node, path, assignment.substr(eq + 1));
+  } catch (const core::keys::KeyError& e) {
     throw Error("--set: " + std::string(e.what()));
   }
   merge(node, "--set " + assignment);
@@ -93,7 +93,7 @@ void ControllerConfig::set(const std::string& assignment) {
 
 std::string ControllerConfig::toYaml() const {
   YAML::Node sections(YAML::NodeType::Map);
-  forEachSection(*this, [&](const char* name, const auto& part) { sections[name] = keys::write(part); });
+  forEachSection(*this, [&](const char* name, const auto& part) { sections[name] = core::keys::write(part); });
   YAML::Node root;
   root["controller"] = sections;
   YAML::Emitter out;
@@ -104,7 +104,7 @@ std::string ControllerConfig::toYaml() const {
 std::string ControllerConfig::toMetadata() const {
   std::string out;
   forEachSection(*this, [&](const char* name, const auto& part) {
-    for (const auto& row : keys::table(part)) out += std::string("controller.") + name + "." + row.key + "=" + row.value + "\n";
+    for (const auto& row : core::keys::table(part)) out += std::string("controller.") + name + "." + row.key + "=" + row.value + "\n";
   });
   return out;
 }
@@ -113,7 +113,7 @@ std::vector<std::array<std::string, 4>> ControllerConfig::keyTable() {
   std::vector<std::array<std::string, 4>> rows;
   const ControllerConfig defaults;
   forEachSection(defaults, [&](const char* name, const auto& part) {
-    for (const auto& row : keys::table(part)) rows.push_back({std::string(name) + "." + row.key, row.value, row.unit, row.doc});
+    for (const auto& row : core::keys::table(part)) rows.push_back({std::string(name) + "." + row.key, row.value, row.unit, row.doc});
   });
   return rows;
 }

@@ -1,4 +1,5 @@
 #include "drqn/nav/dwa.hpp"
+#include "drqn/core/math.hpp"
 
 #include "drqn/sim/robot.hpp"
 
@@ -13,7 +14,7 @@
 namespace drqn::nav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 constexpr double kMaxSpeed = 0.6;  // the largest linear velocity of the action table
 
 [[noreturn]] void bad(const std::string& field, double value, const std::string& why) {

@@ -12,19 +12,19 @@ namespace drqn::nav {
 
 int EpisodeResult::fallbackSteps() const {
   int n = 0;
-  for (std::uint8_t f : fallback) n += f == 1 || f == 2;
+  for (Driver d : drivers) n += d == Driver::Fallback || d == Driver::Tracker;
   return n;
 }
 
 int EpisodeResult::scanSteps() const {
   int n = 0;
-  for (std::uint8_t f : fallback) n += f == 3;
+  for (Driver d : drivers) n += d == Driver::Scan;
   return n;
 }
 
 int EpisodeResult::trackerSteps() const {
   int n = 0;
-  for (std::uint8_t f : fallback) n += f == 2;
+  for (Driver d : drivers) n += d == Driver::Tracker;
   return n;
 }
 
@@ -70,7 +70,7 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed) {
     const int a = policy.act(obs);
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);
-    r.fallback.push_back(policy.scanActed() ? 3 : policy.trackerActed() ? 2 : policy.fallbackActed() ? 1 : 0);
+    r.drivers.push_back(policy.driver());
     r.trajectory.push_back(s.info.pose);
     r.episode_return += s.reward;
     r.sum_abs_dw += std::fabs(s.info.velocity.w_radps - last_w);

@@ -1,6 +1,7 @@
 #include "drqn/nav/policy.hpp"
+#include "drqn/core/math.hpp"
 
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/robot.hpp"
 
@@ -11,8 +12,18 @@
 
 namespace drqn::nav {
 
+const char* toString(Driver driver) {
+  switch (driver) {
+    case Driver::Policy: return "policy";
+    case Driver::Fallback: return "fallback";
+    case Driver::Tracker: return "tracker";
+    case Driver::Scan: return "scan";
+  }
+  return "policy";
+}
+
 int GreedyGoalPolicy::act(const sim::Observation& observation) {
-  constexpr double kPi = 3.14159265358979323846;
+  using core::kPi;
   const double bearing = observation.state[1];
   int iw = 0;
   double best = 1e9;
@@ -143,7 +154,7 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
     bool any = false;
     for (const auto& [key, value] : kv) {
       if (key.rfind("controller.", 0) != 0) continue;
-      keys::assign(node, key.substr(11), value);
+      core::keys::assign(node, key.substr(11), value);
       any = true;
     }
     if (any) info.controller.merge(node, "model metadata");
@@ -155,12 +166,12 @@ std::string sensingYaml(const ModelInfo& info) {
   if (!info.sensing_known) return "{}";
   std::string out = "costmap: {slice_2d: " + std::string(info.slice_2d ? "true" : "false");
   if (info.slice_2d)
-    out += ", slice_min_height: " + keys::formatNumber(info.slice_min_height_m) +
-           ", slice_max_height: " + keys::formatNumber(info.slice_max_height_m);
-  out += "}\npipeline: {sor_k: " + std::to_string(info.sor_k) + ", sor_std: " + keys::formatNumber(info.sor_std);
+    out += ", slice_min_height: " + core::keys::formatNumber(info.slice_min_height_m) +
+           ", slice_max_height: " + core::keys::formatNumber(info.slice_max_height_m);
+  out += "}\npipeline: {sor_k: " + std::to_string(info.sor_k) + ", sor_std: " + core::keys::formatNumber(info.sor_std);
   if (info.rescue_known)
     out += ", rescue_neighbors: " + std::to_string(info.rescue_neighbors) +
-           ", rescue_radius: " + keys::formatNumber(info.rescue_radius_m);
+           ", rescue_radius: " + core::keys::formatNumber(info.rescue_radius_m);
   return out + "}\n";
 }
 

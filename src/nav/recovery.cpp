@@ -3,7 +3,7 @@
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/policy.hpp"
 
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -23,7 +23,7 @@ void RecoveryConfig::validate() const {
   if (fallback_steps < 1 || fallback_steps > 10000) fail("steps", fallback_steps, "must be in [1, 10000] steps");
 }
 
-RecoveryConfig RecoveryConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, RecoveryConfig>(node, "recovery"); }
+RecoveryConfig RecoveryConfig::fromYaml(const YAML::Node& node) { return core::keys::readAs<Error, RecoveryConfig>(node, "recovery"); }
 
 const char* toString(RecoveryConfig::Controller controller) {
   return controller == RecoveryConfig::Controller::Dwa ? "dwa" : "greedy";

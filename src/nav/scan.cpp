@@ -1,9 +1,10 @@
 #include "drqn/nav/scan.hpp"
+#include "drqn/core/math.hpp"
 
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,7 +14,7 @@
 namespace drqn::nav {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 constexpr double kScanRate = 0.9;  // rad/s, the action table's fastest turn
 }  // namespace
 
@@ -25,7 +26,7 @@ void ScanConfig::validate() const {
   }
 }
 
-ScanConfig ScanConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, ScanConfig>(node, "scan"); }
+ScanConfig ScanConfig::fromYaml(const YAML::Node& node) { return core::keys::readAs<Error, ScanConfig>(node, "scan"); }
 
 StartScan::StartScan(const ScanConfig& config, double period_s) : config_(config), period_s_(period_s) {
   config_.validate();

@@ -3,7 +3,7 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -34,7 +34,7 @@ void ShieldConfig::validate() const {
   if (!std::isfinite(margin_m) || margin_m < 0 || margin_m > 1) fail("margin", margin_m, "must be in [0, 1] m");
 }
 
-ShieldConfig ShieldConfig::fromYaml(const YAML::Node& node) { return keys::readAs<Error, ShieldConfig>(node, "shield"); }
+ShieldConfig ShieldConfig::fromYaml(const YAML::Node& node) { return core::keys::readAs<Error, ShieldConfig>(node, "shield"); }
 
 ActionShield::ActionShield(const ShieldConfig& config, const costmap::CostmapConfig& costmap, double robot_radius_m)
     : config_(config) {

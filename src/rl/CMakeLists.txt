@@ -7,6 +7,7 @@ drqn_module(rl SHARED
     tensor.cpp
     layers.cpp
     network.cpp
+    network_config.cpp
     optim.cpp
     serialize.cpp
     observation.cpp
@@ -15,7 +16,7 @@ drqn_module(rl SHARED
     dqn_agent.cpp
     curriculum.cpp
     ppo_agent.cpp
-  PUBLIC_DEPS Eigen3::Eigen
+  PUBLIC_DEPS Eigen3::Eigen drqn::core
   PRIVATE_DEPS OpenMP::OpenMP_CXX)
 
 # ABI between this library and its consumers. The library is compiled for the host CPU (AVX-512:

@@ -1,5 +1,6 @@
 /// @file render.cpp  Top views and side-by-side frames with OpenCV.
 #include "drqn/sim/render.hpp"
+#include "drqn/core/math.hpp"
 
 #include "io_detail.hpp"
 
@@ -13,7 +14,7 @@
 namespace drqn::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 constexpr double kMaxColourHeight = 1.5;
 
 // Height to colour: yellow (0) -> green -> teal -> dark blue (1.5 m and above). BGR.

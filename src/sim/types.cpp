@@ -1,48 +1,19 @@
-/// @file types.cpp  Angle wrapping, seed mixing and the xoshiro256** generator.
+/// @file types.cpp  Angle wrapping, seed mixing and the normal deviates of the generator.
 #include "drqn/sim/types.hpp"
+#include "drqn/core/math.hpp"
 
 #include <cmath>
 
 namespace drqn::sim {
 
 double wrapAngle(double angle_rad) {
-  constexpr double kPi = 3.14159265358979323846;
+  using core::kPi;
   double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
   if (a < 0.0) a += 2.0 * kPi;
   return a - kPi;
 }
 
-std::uint64_t mixSeed(std::uint64_t value) {
-  std::uint64_t z = value + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-void Rng::reseed(std::uint64_t seed) {
-  std::uint64_t x = seed;
-  for (auto& s : s_) {
-    x += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = x;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    s = z ^ (z >> 31);
-  }
-}
-
-static inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-std::uint64_t Rng::next() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
+std::uint64_t mixSeed(std::uint64_t value) { return core::mixSeed(value); }
 
 int Rng::uniformInt(int lo, int hi) {
   if (hi <= lo) return lo;

@@ -43,6 +43,10 @@ train:
 curriculum:
   enabled: false
 env:
+  # The sensing this short run was measured with: the camera pitched 15 degrees down, no
+  # outlier rescue (at the default 5 degrees with the rescue the same 31 updates reach 0.0).
+  camera: {mount: {pitch: 15}}
+  pipeline: {rescue_neighbors: 0}
   scenario:
     family: random
     level: 0

@@ -3,7 +3,7 @@
 #include "drqn/nav/controller.hpp"
 
 #include "drqn/nav/dwa.hpp"
-#include "drqn/nav/keys.hpp"
+#include "drqn/core/keys.hpp"
 #include "drqn/nav/policy.hpp"
 
 #include <gtest/gtest.h>
@@ -160,23 +160,23 @@ TEST(Controller, BuildStackComposesTheEnabledParts) {
 
 TEST(Keys, AssignAndMergeBuildYamlTrees) {
   YAML::Node root(YAML::NodeType::Map);
-  keys::assign(root, "camera.mount.pitch", "5");
-  keys::assign(root, "noise.enabled", "false");
+  core::keys::assign(root, "camera.mount.pitch", "5");
+  core::keys::assign(root, "noise.enabled", "false");
   EXPECT_EQ(root["camera"]["mount"]["pitch"].as<double>(), 5.0);
   EXPECT_FALSE(root["noise"]["enabled"].as<bool>());
   const YAML::Node base = YAML::Load("{camera: {width: 160, mount: {pitch: 15, z: 0.6}}, max_steps: 100}");
-  const YAML::Node merged = keys::merge(base, root);
+  const YAML::Node merged = core::keys::merge(base, root);
   EXPECT_EQ(merged["camera"]["width"].as<int>(), 160);
   EXPECT_EQ(merged["camera"]["mount"]["pitch"].as<double>(), 5.0);
   EXPECT_EQ(merged["camera"]["mount"]["z"].as<double>(), 0.6);
   EXPECT_EQ(merged["max_steps"].as<int>(), 100);
   EXPECT_EQ(base["camera"]["mount"]["pitch"].as<double>(), 15.0);  // the inputs are unchanged
   YAML::Node scalar(YAML::NodeType::Map);
-  keys::assign(scalar, "a", "1");
-  EXPECT_THROW(keys::assign(scalar, "a.b", "2"), keys::KeyError);
-  EXPECT_THROW(keys::assign(scalar, "a..b", "2"), keys::KeyError);
-  EXPECT_EQ(keys::formatNumber(0.225), "0.225");
-  EXPECT_EQ(keys::formatNumber(0.1 + 0.2), "0.30000000000000004");
+  core::keys::assign(scalar, "a", "1");
+  EXPECT_THROW(core::keys::assign(scalar, "a.b", "2"), core::keys::KeyError);
+  EXPECT_THROW(core::keys::assign(scalar, "a..b", "2"), core::keys::KeyError);
+  EXPECT_EQ(core::keys::formatNumber(0.225), "0.225");
+  EXPECT_EQ(core::keys::formatNumber(0.1 + 0.2), "0.30000000000000004");
 }
 
 }  // namespace

@@ -75,10 +75,10 @@ TEST(Evaluate, StepsOfTheFallbackAreCounted) {
   const auto r = runEpisodes(env, policy, opt);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].steps, 200);
-  ASSERT_EQ(r[0].fallback.size(), 200u);
+  ASSERT_EQ(r[0].drivers.size(), 200u);
   EXPECT_EQ(r[0].fallbackSteps(), 80);
   for (std::size_t k = 0; k < 200; ++k) {
-    EXPECT_EQ(r[0].fallback[k], k % 5 >= 3 ? 1 : 0) << "step " << k;
+    EXPECT_EQ(r[0].drivers[k], k % 5 >= 3 ? Driver::Fallback : Driver::Policy) << "step " << k;
     EXPECT_EQ(r[0].actions[k], k % 5 >= 3 ? 0 : 6) << "step " << k;
   }
   EXPECT_EQ(r[0].trackerSteps(), 0);
@@ -93,8 +93,7 @@ TEST(Evaluate, StepsOfTheFallbackAreCounted) {
       return ScriptedPolicy::act(o);
     }
     std::unique_ptr<Policy> clone() const override { return std::make_unique<HalfTracked>(*this); }
-    bool fallbackActed() const override { return k_ % 2 == 0; }
-    bool trackerActed() const override { return k_ % 2 == 0; }
+    Driver driver() const override { return k_ % 2 == 0 ? Driver::Tracker : Driver::Policy; }
 
    private:
     int k_ = 0;
@@ -102,9 +101,9 @@ TEST(Evaluate, StepsOfTheFallbackAreCounted) {
   const auto tracked = runEpisodes(env, HalfTracked(), opt);
   EXPECT_EQ(tracked[0].trackerSteps(), 100);
   EXPECT_EQ(tracked[0].fallbackSteps(), 100);
-  EXPECT_EQ(tracked[0].fallback[0], 0);
-  EXPECT_EQ(tracked[0].fallback[1], 2);
-  EXPECT_EQ(plain[0].fallback.size(), 200u);
+  EXPECT_EQ(tracked[0].drivers[0], Driver::Policy);
+  EXPECT_EQ(tracked[0].drivers[1], Driver::Tracker);
+  EXPECT_EQ(plain[0].drivers.size(), 200u);
 }
 
 // runEpisodes hands each step's costmap through the scan and the recovery wrappers to a fine

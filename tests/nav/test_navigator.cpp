@@ -90,7 +90,7 @@ Episode closedLoop(const sim::EnvConfig& cfg, const std::string& model, std::uin
     }
     int a = policy.act(obs);
     // As nav::WaypointPolicy: the tracker drives unless the recovery fallback does.
-    if (steering && steering->trackerAction() >= 0 && !policy.fallbackActed()) {
+    if (steering && steering->trackerAction() >= 0 && policy.driver() != nav::Driver::Fallback) {
       a = steering->trackerAction();
       if (tracked_steps) ++*tracked_steps;
     }

@@ -245,7 +245,11 @@ TEST(NavigatorInput, RealKinectFrameGivesTheGoldenCostmap) {
   const Cloud frame = pointcloud::loadPcd(kSamples + "/kinect/frame_20121214T142255.814212.pcd");
   ASSERT_EQ(frame.width, 640u);
   ASSERT_EQ(frame.height, 480u);
-  Navigator nav(tinyModel(), NavigatorConfig{});
+  // The golden image's sensing: the first contract's mount (15 degrees down), no outlier rescue.
+  NavigatorConfig c;
+  c.mount = pointcloud::CameraMount{};
+  c.pipeline = pointcloud::PipelineConfig{};
+  Navigator nav(tinyModel(), c);
   const NavResult r = nav.update(frame, Odometry{}, Goal{2.0, 0.0}, 0.0);
   ASSERT_EQ(r.diag.status, NavStatus::Ok) << r.diag.message;
   EXPECT_EQ(r.diag.points_kept, 879u);  // data/samples/README.md
@@ -322,9 +326,9 @@ TEST(NavigatorConfigYaml, UnknownKeysAndBadValuesAreNamed) {
   EXPECT_TRUE(contains(configError("{goal_tolerance: fast}"), "goal_tolerance"));
   EXPECT_TRUE(contains(configError("{velocity_source: gps}"), "velocity_source"));
   EXPECT_TRUE(contains(configError("{waypoints: yes}"), "waypoints"));
-  EXPECT_TRUE(contains(configError("{recovery: {window: 0}}"), "window"));
-  EXPECT_TRUE(contains(configError("{recovery: {controller: teleop}}"), "teleop"));
-  EXPECT_TRUE(contains(configError("{recovery: {patience: 3}}"), "patience"));
+  EXPECT_TRUE(contains(configError("{controller: {recovery: {window: 0}}}"), "window"));
+  EXPECT_TRUE(contains(configError("{controller: {recovery: {controller: teleop}}}"), "teleop"));
+  EXPECT_TRUE(contains(configError("{controller: {recovery: {patience: 3}}}"), "patience"));
   EXPECT_TRUE(contains(configError("{costmap: {size: -6}}"), "costmap"));
   EXPECT_TRUE(contains(configError("{pipeline: {leaf: 0}}"), "pipeline"));
   EXPECT_TRUE(contains(configError("{camera: {mount: {tilt: 3}}}"), "camera.mount"));

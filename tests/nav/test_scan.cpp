@@ -79,9 +79,9 @@ TEST(ScanPolicy, TheInnerPolicyStartsAfterTheScanAndAgainAfterReset) {
   std::vector<int> got, scanned;
   for (int k = 0; k < 39; ++k) {
     got.push_back(p.act(bearing(0.0f)));
-    scanned.push_back(p.scanActed());
-    EXPECT_FALSE(p.fallbackActed());
-    EXPECT_FALSE(p.trackerActed());
+    scanned.push_back(p.driver() == Driver::Scan);
+    EXPECT_NE(p.driver(), Driver::Fallback);
+    EXPECT_NE(p.driver(), Driver::Tracker);
   }
   EXPECT_EQ(got, expected);
   std::vector<int> expected_scanned(35, 1);
@@ -123,9 +123,9 @@ TEST(ScanPolicy, TheRobotTurnsOnTheSpotAndEndsFacingTheGoal) {
   ASSERT_GT(r[0].trajectory.size(), 38u);
   for (int k = 0; k < 37; ++k) {
     EXPECT_EQ(r[0].actions[k], 6) << "step " << k;
-    EXPECT_EQ(r[0].fallback[k], 3) << "step " << k;
+    EXPECT_EQ(r[0].drivers[k], Driver::Scan) << "step " << k;
   }
-  EXPECT_EQ(r[0].fallback[37], 0);
+  EXPECT_EQ(r[0].drivers[37], Driver::Policy);
   const sim::Pose2D after = r[0].trajectory[37];
   EXPECT_NEAR(after.x_m, -2.0, 1e-9);
   EXPECT_NEAR(after.y_m, 0.0, 1e-9);
@@ -152,7 +152,7 @@ TEST(ScanConfig, KeysAndBadValuesAreNamed) {
   EXPECT_NE(message("{turns: 10}").find("unknown key 'turns'"), std::string::npos);
   EXPECT_NE(message("{turn: -10}").find("turn = -10"), std::string::npos);
   EXPECT_NE(message("{turn: 800}").find("[0, 720]"), std::string::npos);
-  EXPECT_NE(message("{turn: abc}").find("key 'turn' has a bad value"), std::string::npos);
+  EXPECT_NE(message("{turn: abc}").find("scan.turn: bad value 'abc'"), std::string::npos);
   EXPECT_NE(message("[1, 2]").find("expected a map"), std::string::npos);
 }
 

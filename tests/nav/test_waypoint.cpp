@@ -487,7 +487,7 @@ class Fixed : public Policy {
   int act(const sim::Observation&) override { return action_; }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<Fixed>(*this); }
   std::string name() const override { return "fixed"; }
-  bool fallbackActed() const override { return fallback_; }
+  Driver driver() const override { return fallback_ ? Driver::Fallback : Driver::Policy; }
 
  private:
   int action_;
@@ -522,8 +522,7 @@ TEST(PassageTracker, DrivesThroughAGapStraightAhead) {
   auto p = trackedPolicy(std::make_unique<Fixed>(3, false));
   const int a = p.act(observation(wallWithGap(-0.05, 0.39), 2.5f, 0.0f, 0.0f, 0.0f));
   EXPECT_TRUE(p.tracked());
-  EXPECT_TRUE(p.trackerActed());
-  EXPECT_TRUE(p.fallbackActed());
+  EXPECT_EQ(p.driver(), Driver::Tracker);
   EXPECT_EQ(a / 7, 3) << "forward at 0.6 m/s, action " << a;
   EXPECT_EQ(a, p.steering().trackerAction());
 }
@@ -543,13 +542,13 @@ TEST(PassageTracker, LeavesOpenSpaceAndStallsToTheInnerPolicy) {
   auto open = trackedPolicy(std::make_unique<Fixed>(17, false));
   EXPECT_EQ(open.act(observation(grid(), 2.5f, 0.3f, 0.0f, 0.0f)), 17);
   EXPECT_FALSE(open.tracked());
-  EXPECT_FALSE(open.fallbackActed());
+  EXPECT_EQ(open.driver(), Driver::Policy);
   EXPECT_EQ(open.steering().trackerAction(), -1);
   // A gap, but the inner policy's recovery fallback is driving: the fallback comes first.
   auto stalled = trackedPolicy(std::make_unique<Fixed>(17, true));
   EXPECT_EQ(stalled.act(observation(wallWithGap(-0.05, 0.39), 2.5f, 0.0f, 0.0f, 0.0f)), 17);
   EXPECT_FALSE(stalled.tracked());
-  EXPECT_TRUE(stalled.fallbackActed());
+  EXPECT_EQ(stalled.driver(), Driver::Fallback);
   // A one-cell gap (obstacle centres 0.1 m from its middle, within the 0.2 m inflation): the map
   // shows no room for the tracker; the inner policy drives.
   auto tight = trackedPolicy(std::make_unique<Fixed>(17, false));

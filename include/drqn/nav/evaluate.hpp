@@ -28,13 +28,11 @@ struct EpisodeResult {
   sim::Scenario scenario;        ///< the layout the episode ran in
   std::vector<sim::Pose2D> trajectory;  ///< start pose, then the pose after each step
   std::vector<int> actions;
-  /// One value per step: 0 where the policy chose the action, 2 where the passage tracker did
-  /// (Policy::trackerActed), 1 where another fallback did (Policy::fallbackActed: recovery),
-  /// 3 where the start scan turned (Policy::scanActed).
-  std::vector<std::uint8_t> fallback;
-  int fallbackSteps() const;  ///< steps a fallback or the tracker drove (values 1 and 2)
-  int trackerSteps() const;   ///< steps the passage tracker drove (value 2)
-  int scanSteps() const;      ///< steps of the start scan (value 3)
+  /// Who chose each step's action (Policy::driver).
+  std::vector<Driver> drivers;
+  int fallbackSteps() const;  ///< steps a fallback or the tracker drove
+  int trackerSteps() const;   ///< steps the passage tracker drove
+  int scanSteps() const;      ///< steps of the start scan
   std::optional<CollisionCause> cause;  ///< set for a collision
 };
 

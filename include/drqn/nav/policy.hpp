@@ -11,6 +11,7 @@
 #include "drqn/rl/policy.hpp"
 #include "drqn/sim/env.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -25,6 +26,12 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// Who chose a step's action: the policy itself, a fallback controller (RecoveryPolicy), the
+/// passage tracker (WaypointPolicy with a TrackerConfig) or the start scan (ScanPolicy).
+enum class Driver : std::uint8_t { Policy = 0, Fallback = 1, Tracker = 2, Scan = 3 };
+/// "policy", "fallback", "tracker", "scan".
+const char* toString(Driver driver);
+
 /// One action a = 7·i_v + i_ω per observation. Stateful within an episode (reset() starts one);
 /// clone() gives an independent copy for another thread.
 class Policy {
@@ -38,15 +45,8 @@ class Policy {
   virtual void sense(const costmap::LocalCostmap& map) { (void)map; }
   virtual std::unique_ptr<Policy> clone() const = 0;
   virtual std::string name() const = 0;
-  /// Whether the last act() returned a fallback controller's action (RecoveryPolicy, also
-  /// through wrappers); false for a plain policy.
-  virtual bool fallbackActed() const { return false; }
-  /// Whether the last act() returned the passage tracker's action (WaypointPolicy with a
-  /// TrackerConfig); false for a plain policy. Implies fallbackActed().
-  virtual bool trackerActed() const { return false; }
-  /// Whether the last act() was a turn of the start scan (ScanPolicy, scan.hpp); false for a
-  /// plain policy. Excludes fallbackActed() and trackerActed().
-  virtual bool scanActed() const { return false; }
+  /// Who chose the last act()'s action; a wrapper answers for itself or asks what it wraps.
+  virtual Driver driver() const { return Driver::Policy; }
 };
 
 /// Turns toward the goal and drives: ω is the goal bearing per second rounded to the nearest
@@ -180,11 +180,10 @@ class WaypointPolicy : public Policy {
   }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+waypoints"; }
-  /// The tracker's or the inner policy's fallback drove the last step.
-  bool fallbackActed() const override { return tracked_ || inner_->fallbackActed(); }
+  /// The tracker, or whoever drove inside.
+  Driver driver() const override { return tracked_ ? Driver::Tracker : inner_->driver(); }
   /// Whether the last act() returned the passage tracker's action.
   bool tracked() const { return tracked_; }
-  bool trackerActed() const override { return tracked_; }
   const Policy& inner() const { return *inner_; }
   const WaypointSteering& steering() const { return steering_; }
 
@@ -212,7 +211,7 @@ class RecoveryPolicy : public Policy {
   }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<RecoveryPolicy>(*this); }
   std::string name() const override { return primary_->name() + "+recovery"; }
-  bool fallbackActed() const override { return recovering(); }
+  Driver driver() const override { return recovering() ? Driver::Fallback : primary_->driver(); }
 
   const RecoveryConfig& config() const { return monitor_.config(); }
   /// With a shield, a primary action the shield vetoes on the newest map (of geometry `map`) is
@@ -255,9 +254,7 @@ class ScanPolicy : public Policy {
   void sense(const costmap::LocalCostmap& map) override { inner_->sense(map); }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<ScanPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+scan"; }
-  bool fallbackActed() const override { return !scan_.scanning() && inner_->fallbackActed(); }
-  bool trackerActed() const override { return !scan_.scanning() && inner_->trackerActed(); }
-  bool scanActed() const override { return scan_.scanning(); }
+  Driver driver() const override { return scan_.scanning() ? Driver::Scan : inner_->driver(); }
   const Policy& inner() const { return *inner_; }
   const StartScan& scan() const { return scan_; }
 

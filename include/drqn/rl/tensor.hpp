@@ -1,6 +1,8 @@
 /// @file Common types of the rl module: matrices, shapes, named parameters, errors, threads, seeded RNG.
 #pragma once
 
+#include "drqn/core/rng.hpp"
+
 #include <Eigen/Core>
 
 #include <array>
@@ -91,24 +93,13 @@ void matmul(const Matrix<float>& a, const Matrix<float>& b, Matrix<float>& c);
 
 /// Small, fast, seedable random generator (xoshiro256**, seeded through splitmix64). Its
 /// sequence depends only on the seed, on every platform; its state can be saved and restored.
-class Rng {
+class Rng : public core::Xoshiro256 {
  public:
-  explicit Rng(std::uint64_t seed = 0) { seed_(seed); }
-  /// Next raw 64-bit value.
-  std::uint64_t next();
-  /// Uniform in [0, 1).
-  double uniform();
+  explicit Rng(std::uint64_t seed = 0) : Xoshiro256(seed) {}
   /// Uniform integer in [0, n); n ≥ 1.
   std::uint64_t uniformInt(std::uint64_t n);
   /// Standard normal (Box–Muller).
   double normal();
-  /// The full generator state (for checkpoints).
-  std::array<std::uint64_t, 4> state() const { return s_; }
-  void setState(const std::array<std::uint64_t, 4>& s) { s_ = s; }
-
- private:
-  void seed_(std::uint64_t seed);
-  std::array<std::uint64_t, 4> s_{};
 };
 
 }  // namespace drqn::rl

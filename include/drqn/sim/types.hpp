@@ -1,6 +1,8 @@
 /// @file types.hpp  Basic types of the sim module: error type, planar pose, seeded RNG.
 #pragma once
 
+#include "drqn/core/rng.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -33,15 +35,10 @@ std::uint64_t mixSeed(std::uint64_t value);
 /// Small, fast, seeded pseudo-random generator (xoshiro256**), identical on every platform.
 /// Every random quantity of the simulator comes from one of these; none is seeded from the
 /// clock.
-class Rng {
+class Rng : public core::Xoshiro256 {
  public:
-  explicit Rng(std::uint64_t seed = 0) { reseed(seed); }
-  /// Restarts the stream from a seed (expanded with SplitMix64).
-  void reseed(std::uint64_t seed);
-  /// Next raw 64-bit value.
-  std::uint64_t next();
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  explicit Rng(std::uint64_t seed = 0) : Xoshiro256(seed) {}
+  using Xoshiro256::uniform;
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Uniform integer in [lo, hi] (inclusive).
@@ -50,9 +47,6 @@ class Rng {
   double normal();
   /// True with probability p.
   bool bernoulli(double p) { return uniform() < p; }
-
- private:
-  std::uint64_t s_[4] = {0, 0, 0, 0};
 };
 
 }  // namespace drqn::sim

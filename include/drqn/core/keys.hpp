@@ -13,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
@@ -23,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-namespace drqn::nav::keys {
+namespace drqn::core::keys {
 
 /// A bad key or value; the message names the section, the key and the line.
 class KeyError : public std::runtime_error {
@@ -45,6 +46,14 @@ inline std::string formatNumber(double v) {
     if (std::strtod(buf, nullptr) == v) break;
   }
   return buf;
+}
+
+/// Throws E("<what>: <field> = <v> must be in [lo, hi]") unless v is finite and within.
+template <class E>
+void checkRange(const char* what, const char* field, double v, double lo, double hi) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
+  throw E(std::string(what) + ": " + field + " = " + formatNumber(v) + " must be in [" + formatNumber(lo) + ", " +
+          formatNumber(hi) + "]");
 }
 
 template <class E>
@@ -273,4 +282,4 @@ inline YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
-}  // namespace drqn::nav::keys
+}  // namespace drqn::core::keys
