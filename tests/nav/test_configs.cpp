@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 namespace drqn::nav {
@@ -179,6 +180,83 @@ TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
   EXPECT_LE(two.train.max_wall_s, 7200.0);
   EXPECT_DOUBLE_EQ(two.train.office_share, 0.45);
   EXPECT_DOUBLE_EQ(two.train.coffee_share, 0.3);
+}
+
+// `inherit:` files for the tests below, in a fresh folder.
+struct InheritFiles {
+  fs::path dir = fs::temp_directory_path() / "drqn_test_inherit";
+  InheritFiles() {
+    fs::remove_all(dir);
+    fs::create_directories(dir / "sub");
+  }
+  ~InheritFiles() { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+};
+
+std::string loadError(const std::string& path) {
+  try {
+    TrainConfig::load(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Configs, InheritMergesMapsKeyByKeyAndReplacesTheRest) {
+  InheritFiles f;
+  f.write("sub/base.yaml",
+          "seed: 3\nagent: {learning_rate: 1.0e-3, batch_size: 16}\n"
+          "train: {eval_families: [random, office], init_model: m.bin}\n");
+  f.write("mid.yaml", "inherit: sub/base.yaml\nagent: {batch_size: 32}\n");
+  const std::string top = f.write("top.yaml", "inherit: mid.yaml\nseed: 4\ntrain: {eval_families: [random]}\n");
+  const TrainConfig c = TrainConfig::load(top);
+  EXPECT_EQ(c.seed, 4u);
+  EXPECT_DOUBLE_EQ(c.agent.optimizer.learning_rate, 1.0e-3);
+  EXPECT_EQ(c.agent.batch_size, 32);
+  EXPECT_EQ(c.train.eval_families, std::vector<sim::Family>{sim::Family::Random});  // a list is replaced
+  // A relative path in an inherited file resolves from that file's folder.
+  EXPECT_EQ(fs::path(c.train.init_model), fs::absolute(f.dir / "sub" / "m.bin").lexically_normal());
+  fs::path example;
+  for (const auto& entry : fs::directory_iterator(fs::path(DRQN_SOURCE_DIR) / "data" / "scenarios")) {
+    if (entry.path().extension() == ".yaml") example = entry.path();
+  }
+  ASSERT_FALSE(example.empty());
+  fs::copy_file(example, f.dir / "sub" / "room.yaml");
+  f.write("sub/base.yaml", "env: {scenario: {file: room.yaml}}\n");
+  f.write("top.yaml", "inherit: mid.yaml\n");
+  EXPECT_TRUE(TrainConfig::load(top).env.scenario.fixed.has_value());
+}
+
+TEST(Configs, InheritErrorsNameTheFileThatHoldsTheKey) {
+  InheritFiles f;
+  const std::string base = f.write("sub/base.yaml", "seed: 3\nagent:\n  batch_size: 16\n  learning_rte: 0.1\n");
+  f.write("mid.yaml", "inherit: sub/base.yaml\n# a comment\nagent: {batch_size: 32}\n");
+  const std::string top = f.write("top.yaml", "inherit: mid.yaml\nseed: 4\n");
+  std::string m = loadError(top);
+  EXPECT_EQ(m.rfind(base + ": agent.learning_rte: unknown key (line 4)", 0), 0u) << m;
+  EXPECT_NE(m.find("inherited by " + top), std::string::npos) << m;
+  // The including file's own key: its name and line.
+  f.write("sub/base.yaml", "seed: 3\n");
+  const std::string mid = f.write("mid.yaml", "inherit: sub/base.yaml\n\nagent: {batch_size: 32, gama: 1}\n");
+  m = loadError(top);
+  EXPECT_EQ(m.rfind(mid + ": agent.gama: unknown key (line 3)", 0), 0u) << m;
+  f.write("mid.yaml", "inherit: sub/base.yaml\n");
+  f.write("top.yaml", "inherit: mid.yaml\nenv: {max_stepz: 3}\n");
+  m = loadError(top);
+  EXPECT_EQ(m.rfind(top + ": ", 0), 0u) << m;
+  EXPECT_NE(m.find("max_stepz"), std::string::npos) << m;
+  EXPECT_NE(m.find("line 2"), std::string::npos) << m;
+  // A missing file, and a cycle naming the files.
+  f.write("top.yaml", "inherit: none.yaml\n");
+  EXPECT_NE(loadError(top).find("none.yaml: no such file"), std::string::npos) << loadError(top);
+  f.write("top.yaml", "inherit: mid.yaml\n");
+  f.write("sub/base.yaml", "inherit: ../top.yaml\n");
+  m = loadError(top);
+  EXPECT_NE(m.find("cycle"), std::string::npos) << m;
+  for (const char* name : {"top.yaml", "mid.yaml", "base.yaml"}) EXPECT_NE(m.find(name), std::string::npos) << m;
 }
 
 // The scenario files under data/scenarios/ (examples and the held-out layouts) load and validate.

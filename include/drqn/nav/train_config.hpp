@@ -109,6 +109,9 @@ struct TrainConfig {
   /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
   /// other algorithm throw Error naming the key ("agent.learning_rate: ...").
   static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");
+  /// Reads a file; `inherit: other.yaml` (relative to the file) merges that file's map under
+  /// this one's keys (maps key by key, other values replaced), chains allowed. Errors name the
+  /// file and line that hold the key; a cycle is an error naming the files.
   static TrainConfig load(const std::string& path);
   /// The resolved configuration: every agent, train and curriculum value, and the env section
   /// as given (its absent keys take DESIGN.md's defaults).
