@@ -182,6 +182,40 @@ TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
   EXPECT_DOUBLE_EQ(two.train.coffee_share, 0.3);
 }
 
+// drqn.yaml, the configuration of the shipped model, is cpu-2h.yaml.
+TEST(Configs, ShippedModelsConfigurationIsTheTwoHourRun) {
+  EXPECT_EQ(differences(load("cpu-2h.yaml"), load("drqn.yaml")), std::set<std::string>{});
+}
+
+// Each configuration written by inheritance resolves to what its former full copy
+// (tests/nav/configs_before/, the files before `inherit:`) resolved to: every resolved value,
+// the env and architecture sections as read (key by key), the resolved sensing and scenario.
+TEST(Configs, InheritedFilesResolveAsTheirFormerFullCopies) {
+  const fs::path before = fs::path(DRQN_SOURCE_DIR) / "tests" / "nav" / "configs_before";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(before)) {
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    const TrainConfig old = TrainConfig::fromYaml(YAML::LoadFile(entry.path().string()), kConfigs.string());
+    const TrainConfig now = load(name);
+    EXPECT_EQ(flat(now.toYaml()), flat(old.toYaml()));
+    EXPECT_EQ(differences(now, old), std::set<std::string>{});
+    const auto &e = now.env, &o = old.env;
+    EXPECT_EQ(sensingMetadata(e.costmap, e.pipeline), sensingMetadata(o.costmap, o.pipeline));
+    EXPECT_EQ(e.max_steps, o.max_steps);
+    EXPECT_EQ(e.scenario.family, o.scenario.family);
+    EXPECT_EQ(e.scenario.level, o.scenario.level);
+    EXPECT_EQ(e.scenario.fixed.has_value(), o.scenario.fixed.has_value());
+    EXPECT_EQ(e.scenario.random.finalLevel(), o.scenario.random.finalLevel());
+    EXPECT_EQ(now.train.init_model, old.train.init_model);
+    EXPECT_EQ(now.networkConfig().lstm_hidden, old.networkConfig().lstm_hidden);
+    EXPECT_EQ(now.networkConfig().fc, old.networkConfig().fc);
+    EXPECT_EQ(now.networkConfig().convs.size(), old.networkConfig().convs.size());
+    ++n;
+  }
+  EXPECT_EQ(n, 15);
+}
+
 // `inherit:` files for the tests below, in a fresh folder.
 struct InheritFiles {
   fs::path dir = fs::temp_directory_path() / "drqn_test_inherit";
