@@ -4,10 +4,12 @@
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -141,7 +143,16 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
     agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
     if (config_.shield.enabled) shield_.emplace(config_.shield, config_.env.costmap, config_.env.robot.body.radius_m);
   }
-  level_ = config_.curriculum.enabled ? config_.curriculum.start_level : config_.env.scenario.level;
+  {
+    const auto& cu = config_.curriculum;
+    rl::CurriculumConfig levels;
+    levels.window = cu.window;
+    levels.threshold = cu.threshold;
+    levels.start_level = cu.enabled ? cu.start_level : config_.env.scenario.level;
+    const int n = std::max(config_.env.scenario.random.finalLevel(), levels.start_level) + 1;
+    for (int i = 0; i < n; ++i) levels.levels.push_back({"level" + std::to_string(i), {}});
+    curriculum_.emplace(levels);
+  }
   const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
   for (int i = 0; i < config_.train.num_envs; ++i) {
     slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, config_.seed));
@@ -158,7 +169,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
     if (!config_.train.init_model.empty()) initFromModel(config_.train.init_model);
     std::ofstream(dir / "config.yaml") << "# Resolved configuration of this run (drqn-train).\n"
                                         << YAML::Dump(config_.toYaml()) << "\n";
-    for (auto& s : slots_) startEpisode(*s);
+    for (auto& s : slots_) startEpisode(*s, curriculum_->level());
   }
 }
 
@@ -232,11 +243,11 @@ WaypointConfig Trainer::waypointConfig() const {
   return c;
 }
 
-void Trainer::startEpisode(EnvSlot& s) {
-  s.level = level_;
-  s.env.setLevel(level_);
+void Trainer::startEpisode(EnvSlot& s, int level) {
+  s.level = level;
+  s.env.setLevel(level);
   const std::uint64_t seed = sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode);
-  const sim::Family f = config_.mixesFamilies(level_)
+  const sim::Family f = config_.mixesFamilies(level)
                             ? trainingFamily(seed, config_.train.office_share, config_.train.coffee_share)
                             : sim::Family::Random;
   s.mixed = f != sim::Family::Random;
@@ -339,7 +350,7 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       s.done_level = s.level;
       s.done_mixed = s.mixed;
       ++s.episode;
-      startEpisode(s);
+      startEpisode(s, curriculum_->level());
     } else {
       s.obs = std::move(r.observation);
       s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), model);
@@ -375,19 +386,10 @@ void Trainer::finishEpisode(EnvSlot& s) {
   episodes_.push_back(log);
   s.finished = false;
 
-  // Curriculum: the success rate over the last `window` episodes of the current level.
-  if (config_.curriculum.enabled && s.done_level == level_ && !s.done_mixed &&
-      level_ < config_.env.scenario.random.finalLevel()) {
-    window_.push_back(s.success ? 1 : 0);
-    if (window_.size() > static_cast<std::size_t>(config_.curriculum.window)) window_.erase(window_.begin());
-    if (window_.size() == static_cast<std::size_t>(config_.curriculum.window)) {
-      int sum = 0;
-      for (auto v : window_) sum += v;
-      if (sum >= config_.curriculum.threshold * config_.curriculum.window) {
-        ++level_;
-        window_.clear();
-      }
-    }
+  // The curriculum counts the random-family episodes of its level below the final one.
+  if (config_.curriculum.enabled && s.done_level == curriculum_->level() && !s.done_mixed &&
+      curriculum_->level() < config_.env.scenario.random.finalLevel()) {
+    curriculum_->record(s.success);
   }
 }
 
@@ -465,7 +467,7 @@ void Trainer::evaluate() {
   EvalLog e;
   e.env_steps = env_steps_;
   e.updates = updates();
-  e.level = level_;
+  e.level = curriculum_->level();
   e.metrics = summarize("heldout", results);
   e.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
   evals_.push_back(e);
@@ -543,10 +545,10 @@ Progress Trainer::progress() const {
   p.total_env_steps = config_.train.total_env_steps;
   p.episodes = static_cast<std::int64_t>(episodes_.size());
   p.updates = updates();
-  p.level = level_;
-  int sum = 0, count = 0;
+  p.level = curriculum_->level();
+  int sum = 0, count = 0;  // every logged episode of this level, mixed families too
   for (auto it = episodes_.rbegin(); it != episodes_.rend() && count < config_.curriculum.window; ++it) {
-    if (it->level != level_) break;
+    if (it->level != p.level) break;
     sum += it->success, ++count;
   }
   p.recent_success = count ? static_cast<double>(sum) / count : 0.0;
@@ -603,9 +605,9 @@ void Trainer::writeCheckpoint() {
   YAML::Node st;
   st["env_steps"] = env_steps_;
   st["update_debt"] = hexDouble(update_debt_);
-  st["level"] = level_;
+  st["level"] = curriculum_->level();
   std::string w;
-  for (auto v : window_) w += v ? '1' : '0';
+  for (bool v : curriculum_->window()) w += v ? '1' : '0';
   st["window"] = w;
   st["best_eval"] = hexDouble(best_eval_);
   st["next_eval"] = next_eval_;
@@ -756,9 +758,9 @@ void Trainer::restoreCheckpoint() {
   const YAML::Node st = YAML::LoadFile((dir / "trainer_state.yaml").string());
   env_steps_ = st["env_steps"].as<std::int64_t>();
   update_debt_ = parseDouble(st["update_debt"].as<std::string>());
-  level_ = st["level"].as<int>();
-  window_.clear();
-  for (char ch : st["window"].as<std::string>("")) window_.push_back(ch == '1');
+  std::deque<bool> window;
+  for (char ch : st["window"].as<std::string>("")) window.push_back(ch == '1');
+  curriculum_->restore(st["level"].as<int>(), std::move(window));
   best_eval_ = parseDouble(st["best_eval"].as<std::string>());
   next_eval_ = st["next_eval"].as<std::int64_t>();
   next_checkpoint_ = st["next_checkpoint"].as<std::int64_t>();
@@ -778,10 +780,7 @@ void Trainer::restoreCheckpoint() {
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     EnvSlot& s = *slots_[i];
     s.episode = envs[i]["episode"].as<std::uint64_t>();
-    const int saved_level = level_;
-    level_ = envs[i]["level"].as<int>();
-    startEpisode(s);
-    level_ = saved_level;
+    startEpisode(s, envs[i]["level"].as<int>());
     for (int a : envs[i]["actions"].as<std::vector<int>>()) {
       sim::StepResult r = s.env.step(a);
       if (s.steering) s.steering->steer(r.observation);

@@ -22,6 +22,9 @@ Curriculum::Curriculum(CurriculumConfig config) : config_(std::move(config)) {
   if (config_.window < 1) throw ConfigError("Curriculum: window must be >= 1, got " + std::to_string(config_.window));
   if (!(config_.threshold > 0 && config_.threshold <= 1))
     throw ConfigError("Curriculum: threshold must be in (0, 1], got " + std::to_string(config_.threshold));
+  if (config_.start_level < 0 || config_.start_level >= levels())
+    throw ConfigError("Curriculum: start level " + std::to_string(config_.start_level) + " out of range");
+  level_ = config_.start_level;
 }
 
 double Curriculum::param(const std::string& key) const {
@@ -42,14 +45,23 @@ bool Curriculum::record(bool success) {
   ++episodes_;
   recent_.push_back(success);
   if (static_cast<int>(recent_.size()) > config_.window) recent_.pop_front();
+  int successes = 0;
+  for (bool b : recent_) successes += b;
   if (level_ + 1 < levels() && static_cast<int>(recent_.size()) == config_.window &&
-      successRate() >= config_.threshold) {
+      successes >= config_.threshold * config_.window) {
     history_.push_back({episodes_, level_, level_ + 1, successRate()});
     ++level_;
     recent_.clear();
     return true;
   }
   return false;
+}
+
+void Curriculum::restore(int level, std::deque<bool> window) {
+  if (level < 0 || level >= levels()) throw FormatError("curriculum level " + std::to_string(level) + " out of range");
+  while (static_cast<int>(window.size()) > config_.window) window.pop_front();
+  level_ = level;
+  recent_ = std::move(window);
 }
 
 std::string Curriculum::historyText() const {

@@ -58,3 +58,21 @@ TEST(Curriculum, StateRoundTripAndBadConfig) {
   c.threshold = 1.5;
   EXPECT_THROW(Curriculum{c}, ConfigError);
 }
+
+TEST(Curriculum, StartsAtItsStartLevelAndRestoresAWindow) {
+  CurriculumConfig c = paperCurriculum();
+  c.window = 4;
+  c.threshold = 0.75;
+  c.start_level = 2;
+  Curriculum cur(c);
+  EXPECT_EQ(cur.level(), 2);
+  cur.restore(1, {true, false, true, true, true});  // the oldest beyond the window is dropped
+  EXPECT_EQ(cur.level(), 1);
+  EXPECT_EQ(cur.window(), (std::deque<bool>{false, true, true, true}));
+  EXPECT_TRUE(cur.record(true));  // a full window, 4 successes ≥ 0.75 · 4
+  EXPECT_EQ(cur.level(), 2);
+  EXPECT_TRUE(cur.window().empty());
+  EXPECT_THROW(cur.restore(9, {}), Error);
+  c.start_level = 5;
+  EXPECT_THROW(Curriculum{c}, ConfigError);
+}

@@ -9,6 +9,8 @@
 #include "drqn/nav/evaluate.hpp"
 #include "drqn/nav/train_config.hpp"
 
+#include "drqn/rl/curriculum.hpp"
+
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -90,7 +92,7 @@ class Trainer {
  private:
   struct EnvSlot;
   double epsilon() const;  ///< the linear exploration schedule at the current step count
-  void startEpisode(EnvSlot& slot);
+  void startEpisode(EnvSlot& slot, int level);
   void stepSlots(std::size_t begin, std::size_t end, std::size_t stride);
   void finishEpisode(EnvSlot& slot);
   void ppoUpdate();
@@ -113,8 +115,9 @@ class Trainer {
   std::vector<std::unique_ptr<EnvSlot>> slots_;
   std::int64_t env_steps_ = 0;
   double update_debt_ = 0.0;
-  int level_ = 0;
-  std::vector<std::uint8_t> window_;  ///< successes of recent episodes at the current level
+  /// The random family's level of new episodes; with curriculum.enabled it records the
+  /// random-family episodes that finished at its level.
+  std::optional<rl::Curriculum> curriculum_;
   std::vector<EpisodeLog> episodes_;
   std::vector<EvalLog> evals_;
   std::size_t episodes_logged_ = 0, evals_logged_ = 0;
