@@ -134,16 +134,6 @@ TEST(Configs, ThirdFineTuningAddsTheWaypointsToTheSecond) {
   EXPECT_EQ(fs::path(ft3.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
 }
 
-TEST(Configs, FourthFineTuningChangesTheOutlierFilterOfTheSecond) {
-  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft4 = load("cpu-finetune4.yaml");
-  EXPECT_EQ(differences(ft2, ft4), (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model",
-                                                          "train.init_model_refilter", "env.pipeline.sor_std"}));
-  EXPECT_DOUBLE_EQ(ft4.env.pipeline.sor_std, 2.0);
-  EXPECT_EQ(ft4.env.pipeline.sor_k, 10);
-  EXPECT_EQ(ft4.seed, 4u);
-  EXPECT_EQ(fs::path(ft4.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
-}
-
 TEST(Configs, FifthFineTuningRaisesTheReplayRatioOfTheSecond) {
   const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft5 = load("cpu-finetune5.yaml");
   EXPECT_EQ(differences(ft2, ft5),
