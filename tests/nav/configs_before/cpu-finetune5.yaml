@@ -1,10 +1,9 @@
-# A fourth fine-tuning stage: the shipped model (drqn.bin, the second stage) continues with
-# an outlier filter that keeps thin table-top edges: sigma 2 instead of 1 (at sigma 1 the
-# filter drops most points of a desk top seen edge-on, so the costmap shows its legs only;
-# docs/training.md, "A fourth stage with a looser outlier filter"). As cpu-finetune2.yaml
-# except: the networks start from drqn.bin (train.init_model_refilter: trained at sigma 1);
-# env.pipeline.sor_std 2; seed 4; a 4 200 s budget.
-seed: 4
+# A fifth stage at four times the replay ratio, measured (docs/training.md, "A fifth stage at a
+# higher replay ratio"): the shipped model (drqn.bin) continues on all three families as in
+# cpu-finetune2.yaml except: 0.4 updates per environment step instead of 0.1 (on an AVX-512
+# machine an update costs a fraction of what it did on the AVX2 machine the earlier stages
+# trained on); seed 5 (other training layouts); a 4 500 s budget.
+seed: 5
 network: drqn
 architecture:
   convs: [[16, 8, 4], [32, 4, 2], [32, 3, 1]]
@@ -29,19 +28,18 @@ train:
   total_env_steps: 800000
   num_envs: 8
   threads: 2
-  updates_per_step: 0.1
+  updates_per_step: 0.4
   learning_starts: 5000
   eval_every: 20000
   eval_episodes: 50
   eval_seed: 1000000
   checkpoint_every: 20000
   reward_scale: 0.01
-  max_wall_s: 4200
+  max_wall_s: 4500
   office_share: 0.45
   coffee_share: 0.3
   eval_families: [random, office, coffee]
   init_model: ../models/drqn.bin
-  init_model_refilter: true
 curriculum:
   enabled: true
   start_level: 4
@@ -52,4 +50,3 @@ env:
     family: random
   pipeline:
     sor_k: 10
-    sor_std: 2.0
