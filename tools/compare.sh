@@ -126,6 +126,10 @@ train_method() {
   local m=$1 cfg dir total before after
   cfg=$(config_of "$m")
   dir=$out/$m
+  # The resolved configuration (inherit: merged), which the awk readers below can read.
+  "$build/tools/drqn-train" --config "$cfg" --print-config > "$out/logs/$m.resolved.yaml" ||
+    die "$m: cannot read $cfg"
+  cfg=$out/logs/$m.resolved.yaml
   if [ -n "$steps" ]; then
     tiny_config "$cfg" "$out/logs/$m.tiny.yaml"
     cfg=$out/logs/$m.tiny.yaml

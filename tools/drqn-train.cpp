@@ -4,10 +4,12 @@
 #include "drqn/version.hpp"
 
 #include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <iostream>
 #include <unistd.h>
 
 namespace {
@@ -39,7 +41,10 @@ int main(int argc, char** argv) {
   std::int64_t total_steps = 0;
   double max_wall_s = -1;
   app.add_option("--config", config_path, "training configuration (data/configs/*.yaml)")->required();
-  app.add_option("--out", out_dir, "output directory")->required();
+  auto* out_opt = app.add_option("--out", out_dir, "output directory (required unless --print-config)");
+  bool print_config = false;
+  app.add_flag("--print-config", print_config,
+               "print the resolved configuration (inherit: merged, overrides applied) as YAML and exit");
   app.add_flag("--resume", resume, "continue the run in --out from its last checkpoint");
   auto* seed_opt = app.add_option("--seed", seed, "override the configuration's seed");
   app.add_option("--threads", threads, "override train.threads")->check(CLI::PositiveNumber);
@@ -68,6 +73,11 @@ int main(int argc, char** argv) {
       config.env.scenario.level = config.env.scenario.random.finalLevel();
     }
     config.validate();
+    if (print_config) {
+      std::cout << YAML::Dump(config.toYaml()) << "\n";
+      return 0;
+    }
+    if (!*out_opt) throw nav::Error("--out is required");
     nav::Trainer trainer(config, out_dir, resume);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

@@ -3,6 +3,7 @@
 #include "drqn/nav/navigator.hpp"
 
 #include "drqn/core/math.hpp"
+#include "drqn/nav/policy.hpp"
 #include "drqn/sim/env.hpp"
 #include "drqn/sim/robot.hpp"
 #include "navigator_detail.hpp"

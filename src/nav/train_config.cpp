@@ -133,6 +133,17 @@ void TrainConfig::validate() const {
     }
   }
   if (!t.init_model.empty() && isPpo()) bad("train.init_model", "fine-tuning needs algorithm dqn");
+  if (t.teacher != "none") {
+    if (isPpo()) bad("train.teacher", "a teacher needs algorithm dqn");
+    if (waypoints.enabled) bad("train.teacher", "the student drives alone: waypoints must be off");
+    try {
+      ControllerConfig::load(t.teacher);
+    } catch (const std::exception& e) {
+      bad("train.teacher", e.what());
+    }
+  }
+  if (t.teacher_steps < 0) bad("train.teacher_steps", "must be >= 0");
+  if (t.teacher_steps > 0 && t.teacher == "none") bad("train.teacher_steps", "needs train.teacher");
   if (t.mix_after_curriculum && !(t.office_share + t.coffee_share > 0)) {
     bad("train.mix_after_curriculum", "needs train.office_share or train.coffee_share above 0");
   }
@@ -283,7 +294,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
                          "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
                          "max_wall_s", "office_share", "coffee_share", "mix_after_curriculum", "eval_families",
-                         "init_model", "init_model_refilter"});
+                         "init_model", "init_model_refilter", "teacher", "teacher_steps"});
   read(t, "train", "total_env_steps", c.train.total_env_steps);
   read(t, "train", "num_envs", c.train.num_envs);
   read(t, "train", "threads", c.train.threads);
@@ -301,6 +312,8 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   read(t, "train", "mix_after_curriculum", c.train.mix_after_curriculum);
   read(t, "train", "init_model", c.train.init_model);
   read(t, "train", "init_model_refilter", c.train.init_model_refilter);
+  read(t, "train", "teacher", c.train.teacher);
+  read(t, "train", "teacher_steps", c.train.teacher_steps);
   if (!c.train.init_model.empty() && c.train.init_model[0] != '/') {  // relative to the file's folder
     c.train.init_model = std::filesystem::absolute(std::filesystem::path(base_dir) / c.train.init_model)
                              .lexically_normal()
@@ -566,6 +579,10 @@ YAML::Node TrainConfig::toYaml() const {
   t["mix_after_curriculum"] = train.mix_after_curriculum;
   if (!train.init_model.empty()) t["init_model"] = train.init_model;
   if (train.init_model_refilter) t["init_model_refilter"] = true;
+  if (train.teacher != "none") {
+    t["teacher"] = train.teacher;
+    t["teacher_steps"] = train.teacher_steps;
+  }
   if (!train.eval_families.empty()) {
     YAML::Node f(YAML::NodeType::Sequence);
     for (auto family : train.eval_families) f.push_back(sim::toString(family));

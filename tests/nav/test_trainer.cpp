@@ -1,5 +1,7 @@
 #include "drqn/nav/trainer.hpp"
 
+#include "drqn/nav/dwa.hpp"
+
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
 
@@ -158,15 +160,14 @@ TEST(Trainer, RefusesToOverwriteARun) {
 // are rebuilt with them).
 class TrainerResume : public ::testing::TestWithParam<std::pair<double, bool>> {};
 
-TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
-  TrainConfig c = tinyConfig();
-  c.train.office_share = c.train.coffee_share = GetParam().first;
-  c.waypoints.enabled = c.tracker.enabled = GetParam().second;
+// Runs `c` for 240 steps in one go and stopped at 120 and resumed: the final weights must be the
+// same byte for byte, and so the episode logs (all columns but the wall time). Returns the
+// straight run's folder.
+fs::path expectExactResume(TrainConfig c, const std::string& tag) {
   c.train.learning_starts = 40;
   c.train.eval_every = 0;
   c.train.total_env_steps = 240;
   std::atomic<bool> stop{false};
-  const std::string tag = std::string(GetParam().first > 0 ? "_mixed" : "") + (GetParam().second ? "_waypoints" : "");
   const fs::path straight = freshDir("straight" + tag), split = freshDir("split" + tag);
   {
     Trainer t(c, straight.string(), false);
@@ -186,7 +187,6 @@ TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
     EXPECT_EQ(t.progress().env_steps, 240);
   }
   EXPECT_EQ(bytesOf(straight / "final.bin"), bytesOf(split / "final.bin"));
-  // The same episodes in the log (all columns but the wall time).
   auto withoutWallTime = [](const std::string& csv) {
     std::string out;
     std::istringstream lines(csv);
@@ -194,6 +194,14 @@ TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
     return out;
   };
   EXPECT_EQ(withoutWallTime(bytesOf(straight / "log.csv")), withoutWallTime(bytesOf(split / "log.csv")));
+  return straight;
+}
+
+TEST_P(TrainerResume, GivesTheSameWeightsAsAStraightRun) {
+  TrainConfig c = tinyConfig();
+  c.train.office_share = c.train.coffee_share = GetParam().first;
+  c.waypoints.enabled = c.tracker.enabled = GetParam().second;
+  expectExactResume(c, std::string(GetParam().first > 0 ? "_mixed" : "") + (GetParam().second ? "_waypoints" : ""));
 }
 INSTANTIATE_TEST_SUITE_P(Trainer, TrainerResume,
                          ::testing::Values(std::make_pair(0.0, false), std::make_pair(0.3, false),
@@ -339,6 +347,100 @@ TEST(Trainer, ShortRunImprovesHeldOutSuccess) {
   EXPECT_GE(after, 0.8);
   EXPECT_TRUE(fs::exists(dir / "model.bin"));
   EXPECT_TRUE(fs::exists(dir / "curve.png"));
+}
+
+// With a teacher (the hybrid stack around the straight-to-goal policy) labelling every step and
+// driving a falling share of them, a stop and resume mid-episode gives the run of one go: the
+// teacher's state is rebuilt by replaying the episode to it.
+TEST(Trainer, ResumeWithATeacherGivesTheSameWeights) {
+  TrainConfig c = tinyConfig();
+  c.train.teacher = "hybrid";
+  c.train.teacher_steps = 200;
+  c.agent.margin_weight = 1.0;
+  c.validate();
+  const fs::path taught = expectExactResume(c, "_teacher");
+  // The teacher changed the run: without it the same seed trains other weights.
+  c.train.teacher = "none";
+  c.train.teacher_steps = 0;
+  c.train.learning_starts = 40;
+  c.train.eval_every = 0;
+  c.train.total_env_steps = 240;
+  const fs::path plain = freshDir("teacher_none");
+  {
+    std::atomic<bool> stop{false};
+    Trainer t(c, plain.string(), false);
+    t.run(stop, {});
+    t.agent().saveModel((plain / "final.bin").string());
+  }
+  EXPECT_NE(bytesOf(taught / "final.bin"), bytesOf(plain / "final.bin"));
+}
+
+TEST(TrainConfig, TeacherKeysAreCheckedByName) {
+  auto message = [](const std::string& yaml) {
+    try {
+      TrainConfig::fromYaml(YAML::Load(yaml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("{train: {teacher: hybrid, teacher_steps: 1000}}"), "no error");
+  EXPECT_NE(message("{train: {teacher: hybird}}").find("train.teacher"), std::string::npos);
+  EXPECT_NE(message("{train: {teacher_steps: 100}}").find("needs train.teacher"), std::string::npos);
+  EXPECT_NE(message("{train: {teacher: hybrid, teacher_steps: -1}}").find("train.teacher_steps"), std::string::npos);
+  EXPECT_NE(message("{train: {teacher: hybrid}, waypoints: {enabled: true}}").find("waypoints must be off"),
+            std::string::npos);
+  const TrainConfig c = TrainConfig::fromYaml(YAML::Load("{train: {teacher: hybrid, teacher_steps: 1000}}"));
+  const TrainConfig back = TrainConfig::fromYaml(c.toYaml());
+  EXPECT_EQ(back.train.teacher, "hybrid");
+  EXPECT_EQ(back.train.teacher_steps, 1000);
+}
+
+// A tiny network trained for 6 000 steps with the teacher driving at first and the large-margin
+// loss on its labels picks the teacher's action on at least 90 % of held-out states (those the
+// teacher visits on 40 held-out seeds of level 0, the network seeing the same observations;
+// 92.4 % measured). With the hybrid preset as the teacher the same run reaches 87 %: its start
+// scan and tracker act on what the student does not see (the scan's progress, the planned path).
+TEST(Trainer, StudentLearnsTheTeachersActions) {
+  // The teacher: a controller file with every part off, so the straight-to-goal policy alone (a
+  // function of the goal's bearing, which the student sees too).
+  const fs::path dir = freshDir("teacher_student");
+  fs::create_directories(dir);
+  const fs::path teacher_file = dir / "teacher.yaml";
+  const ControllerConfig taught;
+  std::ofstream(teacher_file) << taught.toYaml();
+  TrainConfig c = tinyConfig();
+  c.train.teacher = teacher_file.string();
+  c.train.total_env_steps = 6000;
+  c.train.teacher_steps = 6000;
+  c.train.eval_every = 0;
+  c.train.updates_per_step = 0.5;
+  c.agent.margin_weight = 1.0;
+  c.validate();
+  Trainer t(c, (dir / "run").string(), false);
+  std::atomic<bool> stop{false};
+  t.run(stop, {});
+  t.saveModel((dir / "student.bin").string());
+  ModelPolicy student = ModelPolicy::load((dir / "student.bin").string());
+  auto teacher = buildStack(std::make_unique<GreedyGoalPolicy>(), taught, c.env, DwaConfig{});
+  int agree = 0, total = 0;
+  for (std::uint64_t seed = c.train.eval_seed; seed < c.train.eval_seed + 40; ++seed) {
+    sim::Env env(c.env);
+    sim::Observation obs = env.reset(seed);
+    teacher->reset();
+    student.reset();
+    for (int k = 0; k < 200; ++k) {
+      teacher->sense(env.costmap());
+      const int a = teacher->act(obs);
+      agree += student.act(obs) == a;
+      ++total;
+      const sim::StepResult r = env.step(a);
+      obs = r.observation;
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  ASSERT_GT(total, 250);
+  EXPECT_GE(static_cast<double>(agree) / total, 0.9) << agree << " of " << total << " states";
 }
 
 }  // namespace

@@ -50,6 +50,15 @@ struct LoopConfig {
   /// Fine-tuning onto another outlier filter: init_model may have been trained with other
   /// env.pipeline sor_k / sor_std than this run's (the costmap kind must still match).
   bool init_model_refilter = false;
+  /// A teacher that labels every training step with its action (DAgger, DQfD; dqn only):
+  /// `none`, or a controller preset or file (`hybrid`: docs/controller.md) with the
+  /// straight-to-goal policy inside, so that it needs no network. Its label goes into the
+  /// replay beside the step (agent.margin_weight turns the large-margin loss on).
+  std::string teacher = "none";
+  /// The teacher drives a step with probability 1 − env_steps / teacher_steps (falling to 0
+  /// over the first teacher_steps environment steps; the student drives the rest, ε-greedy);
+  /// 0: the teacher only labels.
+  std::int64_t teacher_steps = 0;
 };
 
 /// Curriculum over the random family's levels: level up when the success rate over the last

@@ -106,6 +106,10 @@ class Trainer {
   void writeCurve() const;
   std::int64_t updates() const;
   WaypointConfig waypointConfig() const;  ///< config_.waypoints with the robot's control period
+  /// The share of steps the teacher drives now (train.teacher_steps).
+  double teacherShare() const;
+  /// The teacher's action for the slot's observation, recorded with the step; -1 without one.
+  int teacherLabel(EnvSlot& slot);
 
   TrainConfig config_;
   std::string out_dir_;
