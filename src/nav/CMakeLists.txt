@@ -14,6 +14,6 @@ endforeach()
 configure_file(presets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/presets.cpp @ONLY)
 
 drqn_module(nav
-  SOURCES policy.cpp scan.cpp collision.cpp dwa.cpp waypoint.cpp waypoint_steering.cpp evaluate.cpp plot.cpp train_config.cpp trainer.cpp trainer_eval.cpp trainer_checkpoint.cpp navigator.cpp recording.cpp shield.cpp recovery.cpp navigator_config.cpp
+  SOURCES policy.cpp scan.cpp collision.cpp dwa.cpp waypoint.cpp waypoint_steering.cpp evaluate.cpp plot.cpp train_config.cpp train_config_load.cpp trainer.cpp trainer_eval.cpp trainer_checkpoint.cpp navigator.cpp recording.cpp shield.cpp recovery.cpp navigator_config.cpp
           controller.cpp ${CMAKE_CURRENT_BINARY_DIR}/presets.cpp
   PUBLIC_DEPS drqn::sim drqn::rl)

@@ -2,6 +2,8 @@
 /// costmap module.
 #pragma once
 
+#include "drqn/core/pose.hpp"
+
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -26,13 +28,8 @@ enum CellValue : std::uint8_t {
   OBSTACLE = 255,  ///< a point between floor_height_m and max_height_m in the column
 };
 
-/// Robot pose in the odometry (world) frame: position in metres, heading in radians
-/// (counter-clockwise from the odometry x axis).
-struct Pose2D {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double yaw_rad = 0.0;
-};
+/// Robot pose in the odometry (world) frame (core::Pose2D).
+using Pose2D = core::Pose2D;
 
 /// Parameters of LocalCostmap. Defaults are DESIGN.md's: 6 m x 6 m at 0.1 m (60 x 60 cells).
 struct CostmapConfig {

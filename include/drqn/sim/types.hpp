@@ -1,6 +1,7 @@
 /// @file types.hpp  Basic types of the sim module: error type, planar pose, seeded RNG.
 #pragma once
 
+#include "drqn/core/pose.hpp"
 #include "drqn/core/rng.hpp"
 
 #include <cmath>
@@ -17,13 +18,8 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
-/// Planar pose of the robot in the world frame: position in metres, heading in radians
-/// (counter-clockwise from the world x axis).
-struct Pose2D {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double yaw_rad = 0.0;
-};
+/// Planar pose of the robot in the world frame (core::Pose2D).
+using Pose2D = core::Pose2D;
 
 /// Wraps an angle to [-pi, pi).
 double wrapAngle(double angle_rad);
