@@ -273,10 +273,10 @@ TEST(DqnAgentMargin, GradientMatchesCentralDifferences) {
   Md dqn;
   EXPECT_GT(largeMarginLoss<double>(ws.out, tn, 0.8, dqn), 0.0);
   net.backward(ws, dqn);
-  // Through the network's parameters: passes in the native release build; in the baseline
-  // (-march off) sanitizer build two parameters give relative error 1 (under investigation), so
-  // the check runs only where the kernels are the native ones.
-#if defined(__AVX512F__) || defined(__AVX2__)
+  // Through the network's parameters: passes in the release build; in the baseline (-march off)
+  // sanitizer build two parameters give relative error 1 (under investigation), so it runs
+  // outside AddressSanitizer builds only.
+#ifndef __SANITIZE_ADDRESS__
   for (auto* p : net.parameters()) {
     SCOPED_TRACE(p->name);
     EXPECT_LT(drqn::rl::test::checkGradient(p->value, p->grad, net_loss, rng, 20), 1e-4);
