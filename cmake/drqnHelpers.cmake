@@ -59,6 +59,7 @@ function(drqn_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     DRQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DRQN_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {
@@ -62,7 +63,7 @@ TrainConfig tinyR2d2() {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("drqn_test_baselines_" + name);
+  const fs::path d = drqn::test::tempDir() / ("drqn_test_baselines_" + name);
   fs::remove_all(d);
   return d;
 }

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {
@@ -208,7 +209,7 @@ TEST(Configs, InheritedFilesResolveAsTheirFormerFullCopies) {
 
 // `inherit:` files for the tests below, in a fresh folder.
 struct InheritFiles {
-  fs::path dir = fs::temp_directory_path() / "drqn_test_inherit";
+  fs::path dir = drqn::test::tempDir() / "drqn_test_inherit";
   InheritFiles() {
     fs::remove_all(dir);
     fs::create_directories(dir / "sub");
@@ -404,7 +405,7 @@ TEST(Configs, The2DSliceTravelsWithTheModel) {
   c.env.costmap.slice_2d = true;
   c.env.costmap.slice_min_height_m = 0.5;
   c.env.costmap.slice_max_height_m = 0.7;
-  const fs::path dir = fs::temp_directory_path() / "drqn_test_configs_2d";
+  const fs::path dir = drqn::test::tempDir() / "drqn_test_configs_2d";
   fs::remove_all(dir);
   {
     Trainer t(c, dir.string(), false);
@@ -454,7 +455,7 @@ TEST(Configs, TheOutlierFilterAndTheShieldTravelWithTheModel) {
   c.shield.enabled = true;
   c.shield.horizon_s = 0.6;
   c.shield.margin_m = 0.02;
-  const fs::path dir = fs::temp_directory_path() / "drqn_test_configs_sensing";
+  const fs::path dir = drqn::test::tempDir() / "drqn_test_configs_sensing";
   fs::remove_all(dir);
   {
     Trainer t(c, dir.string(), false);

@@ -14,6 +14,7 @@
 #include <functional>
 #include <fstream>
 #include <sstream>
+#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {
@@ -93,7 +94,7 @@ TEST(Controller, SetOverridesOneKeyAndNamesBadOnes) {
 }
 
 TEST(Controller, FileErrorsNameTheFileTheLineAndTheKey) {
-  const fs::path dir = fs::temp_directory_path() / "drqn-test-controller";
+  const fs::path dir = drqn::test::tempDir() / "drqn-test-controller";
   fs::create_directories(dir);
   const fs::path f = dir / "bad.yaml";
   std::ofstream(f) << "controller:\n  planner:\n    enabled: true\n    inflaton: 0.3\n";

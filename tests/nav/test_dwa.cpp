@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {
@@ -245,7 +246,7 @@ TEST(Dwa, ConfigFromYamlAndErrors) {
   EXPECT_NE(message("{unknown: maybe}").find("dwa.unknown"), std::string::npos);
   EXPECT_NE(message("{heading_weight: 0, clearance_weight: 0, velocity_weight: 0}").find("weights"),
             std::string::npos);
-  const auto path = std::filesystem::temp_directory_path() / "drqn_test_dwa.yaml";
+  const auto path = drqn::test::tempDir() / "drqn_test_dwa.yaml";
   std::ofstream(path) << "# a DWA parameter file\ndwa:\n  horizon: 1.0\n";
   EXPECT_DOUBLE_EQ(DwaConfig::load(path.string()).horizon_s, 1.0);
   EXPECT_THROW(DwaConfig::load("/nonexistent/dwa.yaml"), Error);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <vector>
+#include "temp_dir.hpp"
 
 namespace drqn {
 namespace {
@@ -28,7 +29,7 @@ std::string tinyModel(const std::string& name, rl::NetworkConfig cfg, std::uint6
   cfg.convs = {{8, 8, 4}, {16, 4, 2}, {16, 3, 1}};
   if (cfg.lstm_hidden > 0) cfg.lstm_hidden = 32;
   cfg.fc = {32};
-  const fs::path path = fs::temp_directory_path() / ("drqn_test_navigator_" + name + ".bin");
+  const fs::path path = drqn::test::tempDir() / ("drqn_test_navigator_" + name + ".bin");
   rl::saveModel(rl::Network<float>(cfg, seed), path.string(), metadata);
   return path.string();
 }

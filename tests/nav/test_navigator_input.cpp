@@ -19,6 +19,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include "temp_dir.hpp"
 
 namespace drqn {
 namespace {
@@ -34,7 +35,7 @@ std::string modelFile(const std::string& name, rl::NetworkConfig cfg, std::uint6
   cfg.convs = {{8, 8, 4}, {16, 4, 2}, {16, 3, 1}};
   if (cfg.lstm_hidden > 0) cfg.lstm_hidden = 32;
   cfg.fc = {32};
-  const fs::path path = fs::temp_directory_path() / ("drqn_test_navigator_input_" + name + ".bin");
+  const fs::path path = drqn::test::tempDir() / ("drqn_test_navigator_input_" + name + ".bin");
   rl::saveModel(rl::Network<float>(cfg, seed), path.string());
   return path.string();
 }
@@ -286,10 +287,10 @@ TEST(NavigatorModel, MismatchesAreClearErrors) {
   const std::string ew = errorOf([&] { Navigator(modelFile("wide", wide), NavigatorConfig{}); });
   EXPECT_TRUE(contains(ew, "60x80")) << ew;
 
-  const std::string missing = (fs::temp_directory_path() / "drqn_no_such_model.bin").string();
+  const std::string missing = (drqn::test::tempDir() / "drqn_no_such_model.bin").string();
   const std::string em = errorOf([&] { Navigator(missing, NavigatorConfig{}); });
   EXPECT_TRUE(contains(em, missing)) << em;
-  const fs::path junk = fs::temp_directory_path() / "drqn_test_navigator_junk.bin";
+  const fs::path junk = drqn::test::tempDir() / "drqn_test_navigator_junk.bin";
   {
     std::ofstream f(junk, std::ios::binary);
     f << "not a model file at all";
@@ -297,7 +298,7 @@ TEST(NavigatorModel, MismatchesAreClearErrors) {
   const std::string ej = errorOf([&] { Navigator(junk.string(), NavigatorConfig{}); });
   EXPECT_TRUE(contains(ej, junk.string())) << ej;
   // A truncated copy of a good model.
-  const fs::path cut = fs::temp_directory_path() / "drqn_test_navigator_cut.bin";
+  const fs::path cut = drqn::test::tempDir() / "drqn_test_navigator_cut.bin";
   {
     std::ifstream in(tinyModel(), std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), {});

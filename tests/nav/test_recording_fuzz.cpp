@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include "temp_dir.hpp"
 
 namespace drqn {
 namespace {
@@ -161,7 +162,7 @@ TEST(RecordingFuzz, ActionsCsvReaderNeverCrashes) {
 
 // A small organized cloud with NaNs in each PCD encoding, then mutated files through loadPcd.
 TEST(RecordingFuzz, PcdReaderNeverCrashes) {
-  const fs::path dir = fs::temp_directory_path() / "drqn_test_recording_fuzz";
+  const fs::path dir = drqn::test::tempDir() / "drqn_test_recording_fuzz";
   fs::remove_all(dir);
   fs::create_directories(dir);
   pointcloud::Cloud cloud(8, 6);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {
@@ -22,7 +23,7 @@ TrainConfig tinyConfig() {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("drqn_test_trainer_" + name);
+  const fs::path d = drqn::test::tempDir() / ("drqn_test_trainer_" + name);
   fs::remove_all(d);
   return d;
 }

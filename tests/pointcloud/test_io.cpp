@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include "temp_dir.hpp"
 
 namespace drqn::pointcloud::test {
 namespace {
@@ -9,7 +10,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("drqn_test_io_" + name);
+  const fs::path d = drqn::test::tempDir() / ("drqn_test_io_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <cstdio>
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -17,7 +18,7 @@ const std::string kExe = DRQN_FILTER_EXE;
 const std::string kSample = std::string(DRQN_SOURCE_DIR) + "/data/samples/kinect_like_80x60.pcd";
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("drqn_test_filter_" + name);
+  const fs::path d = drqn::test::tempDir() / ("drqn_test_filter_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

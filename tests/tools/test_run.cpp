@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -24,7 +25,7 @@ const std::string kSim = DRQN_SIM_EXE;
 const std::string kModel = std::string(DRQN_SOURCE_DIR) + "/data/models/drqn.bin";
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("drqn_test_run_" + name);
+  const fs::path d = drqn::test::tempDir() / ("drqn_test_run_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
