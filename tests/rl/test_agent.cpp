@@ -273,17 +273,22 @@ TEST(DqnAgentMargin, GradientMatchesCentralDifferences) {
   Md dqn;
   EXPECT_GT(largeMarginLoss<double>(ws.out, tn, 0.8, dqn), 0.0);
   net.backward(ws, dqn);
-  // Through the network's parameters: passes in the release build; in the baseline (-march off)
-  // sanitizer build two parameters give relative error 1 (under investigation), so it runs
-  // outside AddressSanitizer builds only.
-#ifndef __SANITIZE_ADDRESS__
+  // Through the network's parameters. J_E does not depend on the dueling value stream (V shifts
+  // every Q of a column alike), so its gradient there is zero: checked as such, since a relative
+  // error between two rounding noises means nothing.
+  const double base = net_loss();
   for (auto* p : net.parameters()) {
     SCOPED_TRACE(p->name);
+    if (p->name.rfind("value.", 0) == 0) {
+      EXPECT_LT(p->grad.cwiseAbs().maxCoeff(), 1e-12);
+      p->value.array() += 0.25;
+      EXPECT_NEAR(net_loss(), base, 1e-12);
+      p->value.array() -= 0.25;
+      continue;
+    }
+    EXPECT_GT(p->grad.cwiseAbs().maxCoeff(), 0.0);
     EXPECT_LT(drqn::rl::test::checkGradient(p->value, p->grad, net_loss, rng, 20), 1e-4);
   }
-#else
-  (void)net_loss;
-#endif
 }
 
 TEST(DqnAgentMargin, MarginAloneTeachesAFixedBatch) {
