@@ -1,4 +1,5 @@
-# One GoogleTest suite per module, each in its own folder.
+# One GoogleTest suite per module, each in its own folder; core's (header-only) always.
+add_subdirectory(core)
 foreach(module IN LISTS DRQN_MODULES)
   if(TARGET drqn_${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -8,6 +8,7 @@
 // @FILE with one path per line), and --poses gives one "x,y,yaw[,stamp]" line per frame of
 // the whole sequence; OUT.png is the map after the last frame. Every input is read before
 // anything is written; OUT.png appears only when complete.
+#include "drqn/core/files.hpp"
 #include "drqn/costmap.hpp"
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/version.hpp"
@@ -164,6 +165,13 @@ int main(int argc, char** argv) {
         throw Error("--poses: " + std::to_string(poses.size()) + " poses in '" + poses_path +
                     "' for " + std::to_string(paths.size()) + " frames");
       }
+    }
+    {
+      std::vector<drqn::core::NamedPath> inputs{{"--poses", poses_path}, {"--config", config_path}};
+      for (std::size_t k = 0; k < paths.size(); ++k) inputs.push_back({k == 0 ? "IN" : "--frames", paths[k]});
+      if (!frames_text.empty() && frames_text[0] == '@') inputs.push_back({"--frames", frames_text.substr(1)});
+      drqn::core::refuseInputAsOutput({"OUT", out_path}, inputs);
+      drqn::core::checkWritable({"OUT", out_path});
     }
     // Read everything first: a bad input must leave no output behind.
     std::vector<drqn::pointcloud::Cloud> clouds;

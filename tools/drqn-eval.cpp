@@ -3,6 +3,7 @@
 #include "drqn/nav/controller.hpp"
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
+#include "drqn/core/files.hpp"
 #include "drqn/core/keys.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/nav/scan.hpp"
@@ -27,19 +28,12 @@ namespace fs = std::filesystem;
 using namespace drqn;
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  const fs::path tmp = target.string() + ".tmp" + std::to_string(::getpid());
-  {
+  core::writeAtomically(path, [&](const std::string& tmp) {
     std::ofstream f(tmp);
     f << text;
+    f.flush();
     if (!f) throw nav::Error(path + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw nav::Error(path + ": cannot write (" + ec.message() + ")");
-  }
+  });
 }
 
 // The distance from the episode's last pose to its goal, metres, 3 decimals.
@@ -112,6 +106,23 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // The user's files: no output may be one of them, and every output is checked before the
+    // episodes run.
+    {
+      std::vector<core::NamedPath> inputs{{"--model", model_path}, {"--config", config_path},
+                                          {"--dwa-config", dwa_config_path}};
+      inputs.push_back({"--controller", controller_name});  // a file, when it names one
+      for (const auto& s : scenarios) inputs.push_back({"--scenario", s});
+      for (const auto& [flag, path] : {std::pair<const char*, const std::string&>{"--json", json_path},
+                                       {"--failures", failures_path}}) {
+        if (path.empty()) continue;
+        core::refuseInputAsOutput({flag, path}, inputs);
+        core::checkWritable({flag, path});
+      }
+      if (!json_path.empty() && !failures_path.empty() && core::isWithin(json_path, failures_path) &&
+          core::isWithin(failures_path, json_path))
+        throw nav::Error("--json and --failures name the same file '" + json_path + "'");
+    }
     // The controller's and the environment's overrides.
     std::vector<std::string> controller_sets;
     YAML::Node env_sets(YAML::NodeType::Map);

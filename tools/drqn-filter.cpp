@@ -1,4 +1,5 @@
 // drqn-filter: the point-cloud pipeline (voxel grid -> outlier removal -> height cut) on a PCD.
+#include "drqn/core/files.hpp"
 #include "drqn/pointcloud.hpp"
 #include "drqn/version.hpp"
 
@@ -65,11 +66,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (fs::exists(out_path, ec) && fs::equivalent(in_path, out_path, ec)) {
-      throw Error(out_path + ": OUT is the input file; refusing to overwrite it");
-    }
+    drqn::core::refuseInputAsOutput({"OUT", out_path}, {{"IN", in_path}});
+    drqn::core::checkWritable({"OUT", out_path});
     cfg.validate();
     Pipeline pipeline(cfg);
     Cloud cloud = loadPcd(in_path);

@@ -1,4 +1,5 @@
 // drqn-plot: learning curves of one or several drqn-train runs on one PNG (the paper's Fig. 4).
+#include "drqn/core/files.hpp"
 #include "drqn/nav/plot.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/version.hpp"
@@ -30,6 +31,13 @@ int main(int argc, char** argv) {
       throw drqn::nav::Error("--labels has " + std::to_string(labels.size()) + " names for " +
                              std::to_string(runs.size()) + " runs");
     }
+    std::vector<drqn::core::NamedPath> inputs;
+    for (const auto& r : runs) {
+      inputs.push_back({"RUN's log.csv", (std::filesystem::path(r) / "log.csv").string()});
+      inputs.push_back({"RUN's eval.csv", (std::filesystem::path(r) / "eval.csv").string()});
+    }
+    drqn::core::refuseInputAsOutput({"--out", out}, inputs);
+    drqn::core::checkWritable({"--out", out});
     std::vector<drqn::nav::CurveSeries> series;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string label =

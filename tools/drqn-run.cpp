@@ -11,6 +11,7 @@
 // run.avi (MJPG: top view beside the costmap). With actions.csv in DIR the recorded actions are
 // compared with the Navigator's; --strict exits 2 when one differs. OUT appears only when
 // complete.
+#include "drqn/core/files.hpp"
 #include "drqn/costmap.hpp"
 #include "drqn/nav/navigator.hpp"
 #include "drqn/nav/recording.hpp"
@@ -157,6 +158,17 @@ int run(const Options& opt) {
   std::optional<drqn::Goal> goal = rec.goal;
   if (!opt.goal.empty()) goal = parseGoal(opt.goal);
   if (!goal) throw NavigatorError("no goal: give --goal x,y or goal: {x, y} in " + opt.recording + "/recording.yaml");
+  // The output folder is written anew (and with --overwrite replaced): it may not be, hold or lie
+  // inside anything the run reads.
+  try {
+    drqn::core::refuseFolderHoldingInputs({"--out", opt.out}, {{"--model", opt.model},
+                                                               {"--recording", opt.recording},
+                                                               {"--config", opt.config},
+                                                               {"the recording's navigator.yaml", rec.navigator_config},
+                                                               {"the recording's scenario", rec.scenario_file}});
+  } catch (const drqn::core::FileError& e) {
+    throw NavigatorError(e.what());
+  }
   if (fs::exists(opt.out) && !opt.overwrite) throw NavigatorError(opt.out + ": exists (--overwrite replaces it)");
   std::optional<drqn::sim::Scenario> scenario;
   if (!rec.scenario_file.empty()) {
@@ -168,8 +180,9 @@ int run(const Options& opt) {
   }
 
   drqn::Navigator nav(opt.model, cfg);
-  const fs::path tmp = fs::path(opt.out).string() + ".partial";
-  fs::remove_all(tmp);
+  // Written under a temporary sibling, renamed to --out when complete; removed on any failure.
+  drqn::core::PartialFolder partial(opt.out);
+  const fs::path tmp = partial.path();
   fs::create_directories(tmp / "costmaps");
   const PlainTopView plain(rec.frames, *goal, cfg.goal_tolerance_m);
   cv::VideoWriter video;
@@ -239,7 +252,7 @@ int run(const Options& opt) {
   video.release();
   writeText(tmp / "commands.csv", csv.str());
   if (opt.overwrite) fs::remove_all(opt.out);
-  fs::rename(tmp, opt.out);
+  partial.commit();
 
   std::printf("%s: %zu frames through the Navigator (config: %s)\n", opt.out.c_str(), rec.frames.size(),
               config_source.c_str());
@@ -275,8 +288,6 @@ int main(int argc, char** argv) {
     return run(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "drqn-run: %s\n", e.what());
-    std::error_code ec;
-    fs::remove_all(fs::path(opt.out).string() + ".partial", ec);
     return 1;
   }
 }

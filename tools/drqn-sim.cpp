@@ -20,7 +20,9 @@
 // DIR/scenario.yaml, DIR/frames/NNNNNN.pcd (camera-frame clouds) or .png (16-bit depth, mm),
 // DIR/poses.csv (stamp, odometry pose and velocity of every frame), DIR/actions.csv (the
 // policy's action at every frame but the last). DIR appears only when complete.
-// Outputs appear only when complete.
+// Outputs appear only when complete; a rollout into a folder that holds an earlier one replaces
+// its files (frames included). No output may be one of the inputs.
+#include "drqn/core/files.hpp"
 #include "drqn/costmap.hpp"
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/sim.hpp"
@@ -217,18 +219,10 @@ void record(const EnvConfig& cfg, const Scenario& scenario, std::uint64_t seed, 
     throw Error("record: give the policy: --model FILE, --greedy or --actions LIST");
   }
   if (fs::exists(out)) throw Error(out + ": exists; record writes a new folder");
-  const fs::path tmp = fs::path(out).string() + ".partial";
-  fs::remove_all(tmp);
-  fs::create_directories(tmp / "frames");
-  std::string summary;
-  try {
-    summary = recordInto(cfg, scenario, seed, tmp, *policy, policy_text, format, max_steps);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-  fs::rename(tmp, out);
+  drqn::core::PartialFolder tmp(out);
+  fs::create_directories(tmp.path() / "frames");
+  const std::string summary = recordInto(cfg, scenario, seed, tmp.path(), *policy, policy_text, format, max_steps);
+  tmp.commit();
   std::printf("%s: %s\n", out.c_str(), summary.c_str());
 }
 #endif
@@ -301,6 +295,15 @@ int main(int argc, char** argv) {
       validate(scenario, cfg.robot.body);
     }
     const std::string cmd = app.get_subcommands().front()->get_name();
+    const std::vector<drqn::core::NamedPath> inputs{
+        {"--scenario", src.scenario_file}, {"--config", config_file}, {"--model", model_file}};
+    if (cmd == "rollout") {
+      for (const char* name : {"steps.csv", "topview.png", "final.png"})
+        drqn::core::refuseInputAsOutput({"--out's " + std::string(name), out + "/" + name}, inputs);
+    } else if (cmd != "record") {
+      drqn::core::refuseInputAsOutput({"--out", out}, inputs);
+      drqn::core::checkWritable({"--out", out});
+    }
     if (cmd == "scenario") {
       saveScenario(out, scenario);
     } else if (cmd == "topview") {
@@ -343,7 +346,11 @@ int main(int argc, char** argv) {
 #endif
     } else if (cmd == "rollout") {
       const std::vector<int> actions = parseActions(actions_text);
-      std::filesystem::create_directories(out);
+      if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+        throw Error("--out '" + out + "' is a file; rollout writes a folder");
+      // Written under a temporary folder, moved into --out when complete.
+      drqn::core::PartialFolder partial(out);
+      const std::string dir = partial.path().string();
       Env env(cfg);
       env.reset(scenario, seed);
       TopViewOptions opt;
@@ -364,7 +371,7 @@ int main(int argc, char** argv) {
         return sideBySide(renderTopView(scenario, o), drqn::costmap::renderColor(env.costmap(), cfg.camera, 6));
       };
       std::string outcome = "not finished";
-      if (frames) writeImagePng(out + "/frame_000.png", frameImage(scenario.name + "  step 0"));
+      if (frames) writeImagePng(dir + "/frame_000.png", frameImage(scenario.name + "  step 0"));
       for (std::size_t k = 0; k < actions.size(); ++k) {
         const StepResult r = env.step(actions[k]);
         const StepInfo& i = r.info;
@@ -378,7 +385,7 @@ int main(int argc, char** argv) {
         if (frames) {
           char name[64];
           std::snprintf(name, sizeof name, "/frame_%03zu.png", k + 1);
-          writeImagePng(out + name, frameImage(scenario.name + "  step " + std::to_string(k + 1)));
+          writeImagePng(dir + name, frameImage(scenario.name + "  step " + std::to_string(k + 1)));
         }
         if (r.terminated || r.truncated) {
           outcome = i.collision ? "collision" : i.success ? "success" : "timeout";
@@ -390,16 +397,23 @@ int main(int argc, char** argv) {
         }
       }
       {
-        std::ofstream f(out + "/steps.csv.tmp", std::ios::trunc);
+        std::ofstream f(dir + "/steps.csv", std::ios::trunc);
         f << csv.str();
         f.flush();
         if (!f) throw Error(out + "/steps.csv: write failed");
       }
-      std::filesystem::rename(out + "/steps.csv.tmp", out + "/steps.csv");
       for (std::size_t k = 0; k < opt.trajectory.size(); k += 5) opt.frustum_steps.push_back(static_cast<int>(k));
       opt.title = scenario.name + "  rollout: " + std::to_string(opt.trajectory.size() - 1) + " steps, " + outcome;
-      writeImagePng(out + "/topview.png", renderTopView(scenario, opt));
-      writeImagePng(out + "/final.png", frameImage(scenario.name + "  " + outcome));
+      writeImagePng(dir + "/topview.png", renderTopView(scenario, opt));
+      writeImagePng(dir + "/final.png", frameImage(scenario.name + "  " + outcome));
+      // An earlier rollout's frames go with it: DIR holds one rollout.
+      if (std::filesystem::is_directory(out)) {
+        for (const auto& e : std::filesystem::directory_iterator(out)) {
+          const std::string n = e.path().filename().string();
+          if (n.size() == 13 && n.rfind("frame_", 0) == 0 && n.substr(9) == ".png") std::filesystem::remove(e.path());
+        }
+      }
+      partial.commitInto();
       std::printf("%s: %zu steps, %s\n", out.c_str(), opt.trajectory.size() - 1, outcome.c_str());
     }
   } catch (const std::exception& e) {

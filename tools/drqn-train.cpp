@@ -1,5 +1,6 @@
 // drqn-train: trains the double (dueling) DRQN — or a DQN baseline — with curriculum learning
 // in the simulator, from one YAML configuration.
+#include "drqn/core/files.hpp"
 #include "drqn/nav/trainer.hpp"
 #include "drqn/version.hpp"
 
@@ -9,6 +10,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <unistd.h>
 
@@ -61,6 +63,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  namespace fs = std::filesystem;
+  bool created_out = false, started = false;
   try {
     nav::TrainConfig config = nav::TrainConfig::load(config_path);
     if (*seed_opt) config.seed = config.agent.seed = seed;
@@ -78,7 +82,18 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!*out_opt) throw nav::Error("--out is required");
+    if (!resume) {
+      // A new run writes these files into DIR: none of them may be one of its inputs.
+      const std::vector<core::NamedPath> inputs{
+          {"--config", config_path}, {"train.init_model", config.train.init_model}, {"train.teacher", config.train.teacher}};
+      for (const char* name : {"config.yaml", "log.csv", "eval.csv", "curve.png", "model.bin", "checkpoint.bin",
+                               "trainer_state.yaml"}) {
+        core::refuseInputAsOutput({"--out's " + std::string(name), (fs::path(out_dir) / name).string()}, inputs);
+      }
+    }
+    created_out = !fs::exists(out_dir);
     nav::Trainer trainer(config, out_dir, resume);
+    started = true;
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const bool tty = !quiet && ::isatty(2);
@@ -117,6 +132,9 @@ int main(int argc, char** argv) {
                  static_cast<long long>(p.episodes), static_cast<long long>(p.updates), p.level,
                  clock(p.wall_s).c_str(), out_dir.c_str());
   } catch (const std::exception& e) {
+    // A run that could not start (a bad init_model, an impossible architecture) leaves no folder.
+    std::error_code ec;
+    if (created_out && !started) fs::remove_all(out_dir, ec);
     std::fprintf(stderr, "\ndrqn-train: %s\n", e.what());
     return 1;
   }

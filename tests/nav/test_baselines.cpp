@@ -3,6 +3,7 @@
 #include "drqn/nav/trainer.hpp"
 
 #include "drqn/rl/serialize.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
-#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {

@@ -5,13 +5,13 @@
 #include "drqn/nav/trainer.hpp"
 
 #include "drqn/rl/serialize.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {

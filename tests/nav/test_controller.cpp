@@ -5,6 +5,7 @@
 #include "drqn/nav/dwa.hpp"
 #include "drqn/core/keys.hpp"
 #include "drqn/nav/policy.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -14,7 +15,6 @@
 #include <functional>
 #include <fstream>
 #include <sstream>
-#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {

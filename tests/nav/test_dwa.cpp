@@ -3,6 +3,7 @@
 #include "drqn/nav/dwa.hpp"
 #include "drqn/nav/evaluate.hpp"
 #include "drqn/sim/robot.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {

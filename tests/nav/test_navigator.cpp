@@ -6,6 +6,7 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/env.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -14,7 +15,6 @@
 #include <memory>
 #include <optional>
 #include <vector>
-#include "temp_dir.hpp"
 
 namespace drqn {
 namespace {

@@ -7,6 +7,7 @@
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/env.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -19,7 +20,6 @@
 #include <functional>
 #include <iterator>
 #include <limits>
-#include "temp_dir.hpp"
 
 namespace drqn {
 namespace {

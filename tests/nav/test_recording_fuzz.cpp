@@ -6,6 +6,7 @@
 #include "drqn/nav/recording.hpp"
 
 #include "drqn/pointcloud/io.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@
 #include <fstream>
 #include <iterator>
 #include <random>
-#include "temp_dir.hpp"
 
 namespace drqn {
 namespace {

@@ -4,6 +4,7 @@
 
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
-#include "temp_dir.hpp"
 
 namespace drqn::nav {
 namespace {

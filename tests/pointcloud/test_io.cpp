@@ -1,8 +1,8 @@
 #include "fixtures.hpp"
+#include "temp_dir.hpp"
 
 #include <filesystem>
 #include <fstream>
-#include "temp_dir.hpp"
 
 namespace drqn::pointcloud::test {
 namespace {

@@ -1,13 +1,13 @@
 #include "run.hpp"
 
 #include "drqn/pointcloud.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <cstdio>
-#include "temp_dir.hpp"
 
 namespace {
 

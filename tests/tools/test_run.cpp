@@ -5,6 +5,7 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/nav/recording.hpp"
 #include "drqn/rl/serialize.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
@@ -13,7 +14,6 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
-#include "temp_dir.hpp"
 
 namespace {
 
@@ -83,7 +83,7 @@ void replayReproducesTheRecording(const std::string& format, const std::string& 
   cv::Mat img;
   while (video.read(img)) ++count;
   EXPECT_EQ(count, static_cast<int>(frames.size()));
-  EXPECT_FALSE(fs::exists(out + ".partial"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator()), 2);  // rec and out: no temporary left
 }
 
 TEST(DrqnRun, HelpExitsZero) {
