@@ -12,6 +12,7 @@
 #include "drqn/costmap.hpp"
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/version.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -145,7 +146,7 @@ int main(int argc, char** argv) {
     if (!config_path.empty()) {
       YAML::Node root;
       try {
-        root = YAML::LoadFile(config_path);
+        root = drqn::core::loadYamlFile(config_path);
       } catch (const YAML::Exception& e) {
         throw Error("--config: cannot read '" + config_path + "': " + e.msg);
       }

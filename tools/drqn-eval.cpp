@@ -10,6 +10,7 @@
 #include "drqn/nav/waypoint.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/version.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -162,7 +163,7 @@ int main(int argc, char** argv) {
       if (fs::is_directory(config_path)) throw nav::Error(config_path + ": is a directory, not an environment file");
       YAML::Node root;
       try {
-        root = YAML::LoadFile(config_path);
+        root = core::loadYamlFile(config_path);
       } catch (const YAML::Exception& e) {
         throw nav::Error(config_path + ": " + e.what());
       }

@@ -29,6 +29,7 @@
 #ifdef DRQN_SIM_WITH_NAV
 #include "drqn/nav/navigator.hpp"
 #include "drqn/nav/policy.hpp"
+#include "drqn/core/yaml.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -278,7 +279,7 @@ int main(int argc, char** argv) {
     if (!config_file.empty()) {
       YAML::Node node;
       try {
-        node = YAML::LoadFile(config_file);
+        node = drqn::core::loadYamlFile(config_file);
       } catch (const YAML::Exception& e) {
         throw Error(config_file + ": " + e.what());
       }

@@ -4,6 +4,7 @@
 #include "drqn/core/keys.hpp"
 #include "drqn/nav/policy.hpp"
 #include "drqn/sim/env.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -147,7 +148,7 @@ ControllerConfig ControllerConfig::load(const std::string& preset_or_file) {
   if (fs::is_directory(preset_or_file, ec)) throw Error(preset_or_file + ": is a directory, not a controller file");
   YAML::Node node;
   try {
-    node = YAML::LoadFile(preset_or_file);
+    node = core::loadYamlFile(preset_or_file);
   } catch (const YAML::Exception& e) {
     throw Error(preset_or_file + ": " + e.what());
   }

@@ -2,6 +2,7 @@
 #include "drqn/core/math.hpp"
 
 #include "drqn/sim/robot.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -113,7 +114,7 @@ DwaConfig DwaConfig::fromYaml(const YAML::Node& node) {
 DwaConfig DwaConfig::load(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
   try {
-    const YAML::Node root = YAML::LoadFile(path);
+    const YAML::Node root = core::loadYamlFile(path);
     return fromYaml(root && root.IsMap() && root["dwa"] ? root["dwa"] : root);
   } catch (const YAML::Exception& e) {
     throw Error(path + ": " + e.what());

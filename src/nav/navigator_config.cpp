@@ -7,6 +7,7 @@
 #include "drqn/sim/env.hpp"
 #include "drqn/sim/robot.hpp"
 #include "navigator_detail.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -321,7 +322,7 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
 NavigatorConfig NavigatorConfig::load(const std::string& path) {
   YAML::Node node;
   try {
-    node = YAML::LoadFile(path);
+    node = core::loadYamlFile(path);
   } catch (const YAML::BadFile&) {
     throw NavigatorError(path + ": cannot read the file");
   } catch (const YAML::Exception& e) {

@@ -2,6 +2,7 @@
 #include "drqn/nav/recording.hpp"
 
 #include "drqn/pointcloud/io.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
@@ -179,7 +180,7 @@ Recording loadRecording(const std::string& dir) {
   const std::string meta = (fs::path(dir) / "recording.yaml").string();
   if (fs::exists(meta)) {
     try {
-      const YAML::Node n = YAML::LoadFile(meta);
+      const YAML::Node n = core::loadYamlFile(meta);
       if (!n.IsMap()) throw NavigatorError("expected a map");
       const std::set<std::string> known = {"format", "frames", "goal", "period", "frame_count", "steps",
                                            "outcome", "policy", "scenario", "navigator", "noise_seed"};

@@ -3,6 +3,7 @@
 #include "drqn/nav/train_config.hpp"
 
 #include "drqn/nav/policy.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -115,7 +116,7 @@ TrainConfig TrainConfig::load(const std::string& path) {
     chain.push_back(src);
     YAML::Node root;
     try {
-      root = YAML::Load(std::string(static_cast<std::size_t>(first_line), '\n') + body);
+      root = core::parseYaml(std::string(static_cast<std::size_t>(first_line), '\n') + body);
     } catch (const YAML::Exception& e) {
       throw Error(attribute(e.what(), {src}));
     }

@@ -5,6 +5,7 @@
 #include "drqn/nav/plot.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -185,7 +186,12 @@ void Trainer::restoreCheckpoint() {
   } catch (const std::exception& e) {
     throw Error(out_dir_ + "/checkpoint.bin: " + e.what() + " (was it written with this configuration?)");
   }
-  const YAML::Node st = YAML::LoadFile((dir / "trainer_state.yaml").string());
+  YAML::Node st;
+  try {
+    st = core::loadYamlFile((dir / "trainer_state.yaml").string());
+  } catch (const YAML::Exception& e) {
+    throw Error((dir / "trainer_state.yaml").string() + ": " + e.what());
+  }
   env_steps_ = st["env_steps"].as<std::int64_t>();
   update_debt_ = parseDouble(st["update_debt"].as<std::string>());
   std::deque<bool> window;

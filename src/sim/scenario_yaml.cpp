@@ -3,6 +3,7 @@
 #include "drqn/sim/scenario.hpp"
 
 #include "io_detail.hpp"
+#include "drqn/core/yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -229,9 +230,10 @@ std::string quoted(const std::string& s) {
 Scenario parseScenario(const std::string& yaml_text, const std::string& source_name) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    root = core::parseYaml(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw Error(source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    const bool duplicate = e.msg.rfind("duplicate key", 0) == 0;
+    throw Error(source_name + ":" + std::to_string(e.mark.line + 1) + (duplicate ? ": " : ": YAML syntax error: ") + e.msg);
   }
   Parser p(source_name);
   return p.parse(root);

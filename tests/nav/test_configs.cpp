@@ -284,6 +284,21 @@ TEST(Configs, InheritErrorsNameTheFileThatHoldsTheKey) {
   for (const char* name : {"top.yaml", "mid.yaml", "base.yaml"}) EXPECT_NE(m.find(name), std::string::npos) << m;
 }
 
+TEST(Configs, ADuplicatedKeyIsRefusedWithItsFileAndLine) {
+  InheritFiles f;
+  const std::string base = f.write("base.yaml", "seed: 3\nagent:\n  batch_size: 16\n  batch_size: 32\n");
+  const std::string top = f.write("top.yaml", "inherit: base.yaml\nseed: 4\n");
+  std::string m = loadError(top);
+  EXPECT_EQ(m.rfind(base + ":", 0), 0u) << m;
+  EXPECT_NE(m.find("duplicate key 'batch_size' (first on line 3)"), std::string::npos) << m;
+  EXPECT_NE(m.find("line 4"), std::string::npos) << m;
+  f.write("base.yaml", "seed: 3\n");
+  f.write("top.yaml", "inherit: base.yaml\nseed: 4\n\nseed: 5\n");
+  m = loadError(top);
+  EXPECT_EQ(m.rfind(top + ":", 0), 0u) << m;
+  EXPECT_NE(m.find("duplicate key 'seed' (first on line 2)"), std::string::npos) << m;
+}
+
 // The scenario files under data/scenarios/ (examples and the held-out layouts) load and validate.
 TEST(Configs, EveryShippedScenarioLoads) {
   const fs::path dir = fs::path(DRQN_SOURCE_DIR) / "data" / "scenarios";

@@ -67,6 +67,12 @@ TEST(ScenarioYaml, UnknownTypeNamesFileLineAndField) {
   EXPECT_NE(msg.find("sofa"), std::string::npos) << msg;
 }
 
+TEST(ScenarioYaml, DuplicatedKeyNamesFileLineAndKey) {
+  EXPECT_EQ(errorOf(std::string(kHeader) + "goal: {x: 3, y: 0}\n"), "bad.yaml:5: duplicate key 'goal' (first on line 4)");
+  EXPECT_EQ(errorOf(std::string(kHeader) + "obstacles:\n  - {type: box, x: 1, y: 1, x: 2, size: [1, 1, 1]}\n"),
+            "bad.yaml:6: duplicate key 'x' (first on line 6)");
+}
+
 TEST(ScenarioYaml, NegativeSizeNamesFileLineAndField) {
   const std::string msg = errorOf(std::string(kHeader) +
                                   "obstacles:\n"
