@@ -42,6 +42,36 @@ void NetworkConfig::validate() const {
     h = (h - c.kernel) / c.stride + 1;
     w = (w - c.kernel) / c.stride + 1;
   }
+  // Sizes a network of this kind could have: a corrupt or mistyped file is named here, not by
+  // std::bad_alloc.
+  auto atMost = [](const std::string& what, long long v, long long limit) {
+    if (v > limit) bad(what + " = " + std::to_string(v) + " is larger than " + std::to_string(limit));
+  };
+  atMost("map_height", map_height, 4096);
+  atMost("map_width", map_width, 4096);
+  atMost("frames_per_step", frames_per_step, 64);
+  atMost("unroll", unroll, 1024);
+  atMost("state_dim", state_dim, 65536);
+  atMost("lstm_hidden", lstm_hidden, 65536);
+  atMost("num_actions", num_actions, 65536);
+  for (std::size_t i = 0; i < fc.size(); ++i) atMost("fc[" + std::to_string(i) + "]", fc[i], 65536);
+  for (std::size_t i = 0; i < convs.size(); ++i) atMost("conv" + std::to_string(i) + " channels", convs[i].channels, 4096);
+  long long params = 0, in = frames_per_step;
+  for (const ConvSpec& c : convs) {
+    params += in * c.channels * c.kernel * c.kernel;
+    in = c.channels;
+  }
+  in = in * h * w + state_dim;
+  if (lstm_hidden > 0) {
+    params += 4LL * lstm_hidden * (in + lstm_hidden);
+    in = lstm_hidden;
+  }
+  for (int width : fc) {
+    params += in * width;
+    in = width;
+  }
+  params += in * (num_actions + 1);
+  atMost("the parameter count", params, 1LL << 30);
 }
 
 std::string NetworkConfig::toText() const {

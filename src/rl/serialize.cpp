@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -151,6 +152,8 @@ void writeContainer(const std::string& path, const Container& c) {
 }
 
 Container readContainer(const std::string& path, FileKind expected) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw FormatError(path + ": is a folder, not a drqn file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw FormatError("cannot open '" + path + "'");
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -263,6 +266,7 @@ void loadParameters(const Container& c, const std::string& prefix, Network<float
       throw FormatError("tensor '" + t->name + "' has shape " + s + ", the architecture needs another");
     }
     p->value = fromTensor(*t, p->value.rows(), p->value.cols());
+    if (!p->value.allFinite()) throw FormatError("tensor '" + t->name + "' holds a NaN or an infinity");
   }
 }
 

@@ -4,6 +4,7 @@
 #include "costmap_test_util.hpp"
 
 #include "drqn/pointcloud/io.hpp"
+#include "temp_dir.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,7 +21,7 @@ namespace drqn::costmap::test {
 namespace {
 
 const std::string kSamples = std::string(DRQN_SOURCE_DIR) + "/data/samples/";
-const std::string kTmp = std::string(DRQN_BINARY_DIR) + "/costmap_test_";
+const std::string kTmp = (drqn::test::tempDir() / "costmap_test_").string();
 
 std::vector<char> bytesOf(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

@@ -3,6 +3,7 @@
 #include "drqn/rl/dqn_agent.hpp"
 
 #include "gradcheck.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +13,7 @@ using namespace drqn::rl;
 
 namespace {
 
-std::string tempPath(const std::string& name) { return std::string(DRQN_BINARY_DIR) + "/rl_test_" + name; }
+std::string tempPath(const std::string& name) { return (drqn::test::tempDir() / ("rl_test_" + name)).string(); }
 
 // 4x4 gridworld drawn as a 4x4 image: agent 255, goal 128. Start (0,0), goal (3,3).
 // Actions: 0 up, 1 down, 2 left, 3 right. −1 per step, +10 on reaching the goal (terminal),

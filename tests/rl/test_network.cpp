@@ -3,8 +3,12 @@
 #include "drqn/rl/serialize.hpp"
 
 #include "gradcheck.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
 
 #include <cstdio>
 #include <fstream>
@@ -43,7 +47,7 @@ std::vector<Case> cases() {
 }
 
 std::string tempPath(const std::string& name) {
-  return std::string(DRQN_BINARY_DIR) + "/rl_test_" + name;
+  return (drqn::test::tempDir() / ("rl_test_" + name)).string();
 }
 
 void fillInputs(Workspace<double>& ws, const NetworkConfig& c, int batch, Rng& rng, int steps = -1) {
@@ -326,6 +330,30 @@ TEST(ModelFile, BadFilesGiveClearErrors) {
   m.tensors[0].data.resize(m.tensors[0].data.size() - 4 * row);
   writeContainer(bad, m);
   expectFormatError(bad, "conv0.weight");
+  // a NaN in the weights is refused on load, naming the tensor
+  Container nan_model;
+  nan_model.kind = FileKind::Model;
+  nan_model.architecture = small(drqnConfig()).toText();
+  appendParameters(net, "", nan_model.tensors);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan_model.tensors[2].data.data() + 4, &nan, 4);
+  writeContainer(bad, nan_model);
+  expectFormatError(bad, "tensor '" + nan_model.tensors[2].name + "' holds a NaN or an infinity");
+  // an architecture too large to allocate is named, not a bad_alloc
+  Container huge;
+  huge.kind = FileKind::Model;
+  NetworkConfig big = small(drqnConfig());
+  big.map_height = 100000000;
+  huge.architecture = big.toText();
+  writeContainer(bad, huge);
+  expectFormatError(bad, "map_height = 100000000 is larger than 4096");
+  big = small(drqnConfig());
+  big.fc = {65536, 65536};
+  huge.architecture = big.toText();
+  writeContainer(bad, huge);
+  expectFormatError(bad, "the parameter count");
+  // a folder
+  expectFormatError(testing::TempDir(), "is a folder");
   m.tensors.erase(m.tensors.begin());
   writeContainer(bad, m);
   expectFormatError(bad, "missing");

@@ -1,5 +1,6 @@
 // Sequence replay: windows never cross episodes, eviction, deterministic sampling, memory.
 #include "drqn/rl/replay.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -125,7 +126,7 @@ TEST(Replay, TeacherLabelsRoundTripThroughACheckpoint) {
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(t->dtype, DType::UInt8);
   EXPECT_EQ(t->elements(), 120u);
-  const std::string path = std::string(DRQN_BINARY_DIR) + "/rl_test_replay_teachers.drqn";
+  const std::string path = (drqn::test::tempDir() / "rl_test_replay_teachers.drqn").string();
   writeContainer(path, c);
   const Container back = readContainer(path, FileKind::Checkpoint);
   std::remove(path.c_str());

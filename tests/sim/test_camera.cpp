@@ -3,6 +3,7 @@
 #include "drqn/pointcloud/camera.hpp"
 #include "drqn/sim/camera.hpp"
 #include "test_helpers.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -270,7 +271,7 @@ TEST(Camera, DepthPngRoundTripsMillimetres) {
   const auto d = render(wallAt(2.0), DepthCamera{});
   std::vector<std::uint16_t> mm;
   RaycastCamera::toMillimetres(d, mm);
-  const std::string path = std::string(DRQN_BINARY_DIR) + "/test_sim_depth.png";
+  const std::string path = (drqn::test::tempDir() / "test_sim_depth.png").string();
   writeDepthPng(path, mm, 80, 60);
   const cv::Mat back = cv::imread(path, cv::IMREAD_UNCHANGED);
   ASSERT_EQ(back.type(), CV_16UC1);

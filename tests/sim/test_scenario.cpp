@@ -2,6 +2,7 @@
 /// error messages naming file, line and field.
 #include "drqn/sim/scenario.hpp"
 #include "test_helpers.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -54,7 +55,7 @@ TEST(ScenarioYaml, RoundTripIsExact) {
 
 TEST(ScenarioYaml, SaveAndLoadFile) {
   const Scenario s = generateOffice(3);
-  const std::string path = std::string(DRQN_BINARY_DIR) + "/test_sim_office3.yaml";
+  const std::string path = (drqn::test::tempDir() / "test_sim_office3.yaml").string();
   saveScenario(path, s);
   EXPECT_TRUE(loadScenario(path) == s);
   EXPECT_THROW(loadScenario(path + ".missing"), Error);
