@@ -12,6 +12,8 @@
 #include "drqn/version.hpp"
 #include "drqn/core/yaml.hpp"
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -84,14 +86,15 @@ int main(int argc, char** argv) {
                  "DWA recovery; default: built-in");
   app.add_option("--scenario", scenarios, "random | office | coffee | all | FILE.yaml (repeatable)")
       ->required();
-  app.add_option("--episodes", episodes, "episodes per scenario")->check(CLI::PositiveNumber)
+  app.add_option("--episodes", episodes, "episodes per scenario")->check(drqn::tools::atLeast(1))
       ->capture_default_str();
-  app.add_option("--seed", seed, "seed of the first episode")->capture_default_str();
-  app.add_option("--level", level, "random family's curriculum level (default: the final one)");
+  app.add_option("--seed", seed, "seed of the first episode")->check(drqn::tools::wholeNumber())->capture_default_str();
+  app.add_option("--level", level, "random family's curriculum level (default: the final one)")
+      ->check(drqn::tools::wholeNumber());
   app.add_option("--config", config_path, "environment YAML (the 'env' map of a training config, "
                  "or a file holding one); default: docs/design.md's values, with the sensing the "
                  "model's metadata records");
-  app.add_option("--threads", threads, "worker threads")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--threads", threads, "worker threads")->check(drqn::tools::atLeast(1))->capture_default_str();
   app.add_option("--json", json_path, "write the metrics as JSON here");
   app.add_option("--failures", failures_path,
                  "write one CSV row per failed episode: outcome, the obstacle hit, its part, what the "
@@ -225,6 +228,9 @@ int main(int argc, char** argv) {
           t.env.scenario.family = sim::parseFamily(name);
           t.env.scenario.fixed.reset();
           if (t.env.scenario.family == sim::Family::Random) {
+            if (level > t.env.scenario.random.finalLevel())
+              throw nav::Error("--level " + std::to_string(level) + ": the random family's levels are 0 to " +
+                               std::to_string(t.env.scenario.random.finalLevel()));
             t.env.scenario.level = level >= 0 ? level : t.env.scenario.random.finalLevel();
           }
         } else {

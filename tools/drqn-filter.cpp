@@ -3,6 +3,8 @@
 #include "drqn/pointcloud.hpp"
 #include "drqn/version.hpp"
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -49,7 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--rescue-radius", cfg.rescue_radius_m, "radius of the rescue, m")->capture_default_str();
   app.add_flag("--timing", timing, "print 'timing: voxel=<ms> sor=<ms> height=<ms> total=<ms>'");
   app.add_option("--repeat", repeat, "runs to take the timing medians over")
-      ->check(CLI::PositiveNumber)
+      ->check(drqn::tools::atLeast(1))
       ->capture_default_str();
   app.add_flag("--camera-frame", camera_frame,
                "IN is in the camera's optical frame: transform it to the robot frame first");

@@ -4,6 +4,8 @@
 #include "drqn/pointcloud.hpp"
 #include "drqn/version.hpp"
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -48,7 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("OUT", out_path, "output PCD (binary_compressed)")->required();
   app.add_option("--width", width, "image width, pixels")->capture_default_str();
   app.add_option("--height", height, "image height, pixels")->capture_default_str();
-  app.add_option("--seed", seed, "random seed")->capture_default_str();
+  app.add_option("--seed", seed, "random seed")->check(drqn::tools::wholeNumber())->capture_default_str();
   app.add_option("--dropout", dropout, "fraction of pixels with no depth")->capture_default_str();
   app.add_option("--speckle", speckle, "fraction of pixels with a random depth")->capture_default_str();
   app.add_flag("--no-noise", no_noise, "exact depths: no noise, dropouts or speckles");

@@ -4,6 +4,8 @@
 #include "drqn/nav/policy.hpp"
 #include "drqn/version.hpp"
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -19,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("RUN", runs, "training output directories")->required();
   app.add_option("--out", out, "output PNG")->required();
   app.add_option("--labels", labels, "one label per run (default: directory names)")->delimiter(',');
-  app.add_option("--window", window, "moving-average window, episodes")->check(CLI::PositiveNumber)
+  app.add_option("--window", window, "moving-average window, episodes")->check(drqn::tools::atLeast(1))
       ->capture_default_str();
   try {
     app.parse(argc, argv);

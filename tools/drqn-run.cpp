@@ -18,6 +18,8 @@
 #include "drqn/sim/render.hpp"
 #include "drqn/sim/scenario.hpp"
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -280,7 +282,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", opt.config, "Navigator YAML (default: the recording's navigator.yaml)");
   app.add_option("--goal", opt.goal, "goal x,y in the odometry frame, m (default: the recording's)");
   app.add_flag("--no-video", opt.no_video, "do not write run.avi");
-  app.add_option("--fps", opt.fps, "video frame rate (default 5: the 0.2 s control period)")->check(CLI::Range(0.5, 120.0));
+  app.add_option("--fps", opt.fps, "video frame rate (default 5: the 0.2 s control period)")->check(drqn::tools::between(0.5, 120.0));
   app.add_flag("--strict", opt.strict, "exit 2 when a recorded action is not reproduced");
   app.add_flag("--overwrite", opt.overwrite, "replace an existing output folder");
   CLI11_PARSE(app, argc, argv);

@@ -32,6 +32,8 @@
 #include "drqn/core/yaml.hpp"
 #endif
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -59,10 +61,10 @@ struct Source {
 
 void addSource(CLI::App* app, Source& s) {
   auto* f = app->add_option("--scenario", s.scenario_file, "scenario YAML file");
-  auto* r = app->add_option("--random", s.random_seed, "random scenario from this seed")->check(CLI::NonNegativeNumber);
-  auto* o = app->add_option("--office", s.office_seed, "office-like scenario from this seed")->check(CLI::NonNegativeNumber);
-  auto* c = app->add_option("--coffee", s.coffee_seed, "coffee-like scenario from this seed")->check(CLI::NonNegativeNumber);
-  app->add_option("--level", s.level, "curriculum level of --random (default: the final level)")->check(CLI::NonNegativeNumber);
+  auto* r = app->add_option("--random", s.random_seed, "random scenario from this seed")->check(drqn::tools::wholeNumber());
+  auto* o = app->add_option("--office", s.office_seed, "office-like scenario from this seed")->check(drqn::tools::wholeNumber());
+  auto* c = app->add_option("--coffee", s.coffee_seed, "coffee-like scenario from this seed")->check(drqn::tools::wholeNumber());
+  app->add_option("--level", s.level, "curriculum level of --random (default: the final level)")->check(drqn::tools::wholeNumber());
   f->excludes(r)->excludes(o)->excludes(c);
   r->excludes(o)->excludes(c);
   o->excludes(c);
@@ -70,6 +72,8 @@ void addSource(CLI::App* app, Source& s) {
 
 Scenario loadSource(const Source& s, const RandomScenarioConfig& rc) {
   if (!s.scenario_file.empty()) return loadScenario(s.scenario_file);
+  if (s.random_seed >= 0 && s.level > rc.finalLevel())
+    throw Error("--level " + std::to_string(s.level) + ": the random family's levels are 0 to " + std::to_string(rc.finalLevel()));
   if (s.random_seed >= 0) return generateRandom(static_cast<std::uint64_t>(s.random_seed), s.level < 0 ? rc.finalLevel() : s.level, rc);
   if (s.office_seed >= 0) return generateOffice(static_cast<std::uint64_t>(s.office_seed));
   if (s.coffee_seed >= 0) return generateCoffee(static_cast<std::uint64_t>(s.coffee_seed));
@@ -252,7 +256,7 @@ int main(int argc, char** argv) {
     addSource(s, src);
     s->add_option("--out", out, name == "rollout" || name == "record" ? "output directory" : "output file")->required();
     s->add_flag("--no-noise", no_noise, "exact depth (noise model off)");
-    s->add_option("--seed", seed, "sensor noise seed (default 0)");
+    s->add_option("--seed", seed, "sensor noise seed (default 0)")->check(drqn::tools::wholeNumber());
     s->add_option("--config", config_file, "environment configuration YAML (camera, noise, costmap, reward, ...)");
     s->add_option("--pose", pose_text, "robot pose x,y,yaw_deg instead of the scenario's start");
     if (name == "cloud") s->add_option("--frame", frame, "robot or camera")->check(CLI::IsMember({"robot", "camera"}));
@@ -269,7 +273,7 @@ int main(int argc, char** argv) {
       g->excludes(a);
       s->add_option("--format", format, "frames as camera-frame clouds (pcd) or 16-bit depth images (png)")
           ->check(CLI::IsMember({"pcd", "png"}));
-      s->add_option("--max-steps", max_steps, "steps at most (default 200, the episode limit)")->check(CLI::PositiveNumber);
+      s->add_option("--max-steps", max_steps, "steps at most (default 200, the episode limit)")->check(drqn::tools::atLeast(1));
     }
     subs.push_back(s);
   }

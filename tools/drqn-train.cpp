@@ -4,6 +4,8 @@
 #include "drqn/nav/trainer.hpp"
 #include "drqn/version.hpp"
 
+#include "common/cli_checks.hpp"
+
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -48,12 +50,12 @@ int main(int argc, char** argv) {
   app.add_flag("--print-config", print_config,
                "print the resolved configuration (inherit: merged, overrides applied) as YAML and exit");
   app.add_flag("--resume", resume, "continue the run in --out from its last checkpoint");
-  auto* seed_opt = app.add_option("--seed", seed, "override the configuration's seed");
-  app.add_option("--threads", threads, "override train.threads")->check(CLI::PositiveNumber);
+  auto* seed_opt = app.add_option("--seed", seed, "override the configuration's seed")->check(drqn::tools::wholeNumber());
+  app.add_option("--threads", threads, "override train.threads")->check(drqn::tools::atLeast(1));
   app.add_option("--total-steps", total_steps, "override train.total_env_steps (a budget in environment steps)")
-      ->check(CLI::PositiveNumber);
+      ->check(drqn::tools::atLeast(1));
   app.add_option("--max-wall-s", max_wall_s, "override train.max_wall_s (seconds of this invocation; 0: no limit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(drqn::tools::atLeast(0));
   app.add_option("--init", init_model, "override train.init_model: start the networks from this model file (fine-tuning)")
       ->check(CLI::ExistingFile);
   app.add_flag("--no-curriculum", no_curriculum, "train on the final level from the start (ablation)");

@@ -11,9 +11,10 @@ if(TARGET drqn-run AND TARGET drqn-sim AND TARGET drqn_nav)
                                                    DRQN_SIM_EXE="$<TARGET_FILE:drqn-sim>")
   add_dependencies(test_tool_run drqn-run drqn-sim)
 endif()
-# Every tool refuses an output that is one of its inputs, before any work.
+# Every tool refuses an output that is one of its inputs, before any work; numbers out of range
+# are refused with the bound in words.
 if(TARGET drqn-run AND TARGET drqn-sim AND TARGET drqn-costmap AND TARGET drqn-eval AND TARGET drqn-plot AND TARGET drqn-train)
-  drqn_test(test_tool_inputs SOURCES test_inputs_kept.cpp DEPS drqn::core)
+  drqn_test(test_tool_inputs SOURCES test_inputs_kept.cpp test_cli_errors.cpp DEPS drqn::core)
   target_compile_definitions(test_tool_inputs PRIVATE
     DRQN_SIM_EXE="$<TARGET_FILE:drqn-sim>" DRQN_COSTMAP_EXE="$<TARGET_FILE:drqn-costmap>"
     DRQN_EVAL_EXE="$<TARGET_FILE:drqn-eval>" DRQN_PLOT_EXE="$<TARGET_FILE:drqn-plot>"
