@@ -5,6 +5,7 @@
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -89,6 +90,31 @@ void checkHeader(const std::string& path) {
   throw Error(path + ": not a valid PCD file (no DATA line)");
 }
 
+// PCL reads a word of ASCII data that is not a number as 0: every word must be one (nan and
+// inf included, as PCL writes them).
+void checkAsciiNumbers(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  int n = 0;
+  bool data = false;
+  while (std::getline(f, line)) {
+    ++n;
+    if (!data) {
+      data = line.rfind("DATA", 0) == 0;
+      continue;
+    }
+    std::istringstream words(line);
+    std::string w;
+    while (words >> w) {
+      char* end = nullptr;
+      std::strtod(w.c_str(), &end);
+      if (end != w.c_str() + w.size()) {
+        throw Error(path + ": line " + std::to_string(n) + ": '" + w.substr(0, 32) + "' is not a number");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Cloud loadPcd(const std::string& path) {
@@ -135,6 +161,7 @@ Cloud loadPcd(const std::string& path) {
         throw Error(path + ": PCD compressed data is truncated or inconsistent with its header");
       }
     }
+    if (data_type == 0) checkAsciiNumbers(path);
     rc = reader.read(path, blob);
   } catch (const Error&) {
     throw;

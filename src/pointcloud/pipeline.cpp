@@ -103,7 +103,9 @@ void Pipeline::run(const Cloud& in, Cloud& out) {
   if (&in == &out) throw Error("pipeline: output must not alias input");
   const auto t0 = Clock::now();
   if (config_.reference_pcl) {
-    // PCL's filters skip non-finite points themselves (VoxelGrid checks is_dense).
+    // PCL's filters skip non-finite points themselves (VoxelGrid checks is_dense); a cloud
+    // whose voxel indices overflow is refused as on the default path.
+    voxel_.check(in);
     reference::voxelGrid(in, config_.leaf_m, voxelized_);
   } else {
     voxel_.filter(in, voxelized_);

@@ -57,35 +57,25 @@ VoxelGrid::VoxelGrid(float leaf_m) : leaf_m_(leaf_m) {
   inverse_leaf_ = 1.0f / leaf_m_;  // as pcl::VoxelGrid: the float inverse, then products
 }
 
-void VoxelGrid::filter(const Cloud& in, Cloud& out) {
-  if (&in == &out) throw Error("voxel grid: output must not alias input");
-  out.clear();
-  out.header = in.header;
-  out.height = 1;
-  out.is_dense = true;
-
+VoxelGrid::Grid VoxelGrid::grid(const Cloud& in) const {
+  Grid g;
   float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
                  std::numeric_limits<float>::max()};
   float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
                  std::numeric_limits<float>::lowest()};
-  std::size_t finite = 0;
   for (const auto& p : in) {
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
-    ++finite;
+    ++g.finite;
     lo[0] = std::min(lo[0], p.x), hi[0] = std::max(hi[0], p.x);
     lo[1] = std::min(lo[1], p.y), hi[1] = std::max(hi[1], p.y);
     lo[2] = std::min(lo[2], p.z), hi[2] = std::max(hi[2], p.z);
   }
-  if (finite == 0) {
-    out.width = 0;
-    return;
-  }
+  if (g.finite == 0) return g;
   if (in.size() > std::numeric_limits<std::uint32_t>::max()) {
     throw Error("voxel grid: more than 2^32 points in one cloud");
   }
 
   // Voxel coordinates as pcl::VoxelGrid computes them (floor of the float product), in 64 bits.
-  std::int64_t min_b[3], div[3];
   for (int a = 0; a < 3; ++a) {
     const double fl = std::floor(lo[a] * inverse_leaf_);
     const double fh = std::floor(hi[a] * inverse_leaf_);
@@ -95,16 +85,36 @@ void VoxelGrid::filter(const Cloud& in, Cloud& out) {
          << std::max(std::fabs(lo[a]), std::fabs(hi[a])) << " m (voxel index overflow)";
       throw Error(os.str());
     }
-    min_b[a] = static_cast<std::int64_t>(fl);
-    div[a] = static_cast<std::int64_t>(fh) - min_b[a] + 1;
+    g.min_b[a] = static_cast<std::int64_t>(fl);
+    g.div[a] = static_cast<std::int64_t>(fh) - g.min_b[a] + 1;
   }
-  if (div[0] > kMaxCells / div[1] || div[0] * div[1] > kMaxCells / div[2]) {
+  if (g.div[0] > kMaxCells / g.div[1] || g.div[0] * g.div[1] > kMaxCells / g.div[2]) {
     std::ostringstream os;
     os << "voxel grid: leaf " << leaf_m_ << " m gives more than 2^62 voxels over the cloud's "
        << (hi[0] - lo[0]) << " x " << (hi[1] - lo[1]) << " x " << (hi[2] - lo[2])
        << " m bounding box";
     throw Error(os.str());
   }
+  return g;
+}
+
+void VoxelGrid::check(const Cloud& in) const { grid(in); }
+
+void VoxelGrid::filter(const Cloud& in, Cloud& out) {
+  if (&in == &out) throw Error("voxel grid: output must not alias input");
+  out.clear();
+  out.header = in.header;
+  out.height = 1;
+  out.is_dense = true;
+
+  const Grid g = grid(in);
+  const std::size_t finite = g.finite;
+  if (finite == 0) {
+    out.width = 0;
+    return;
+  }
+  const std::int64_t* min_b = g.min_b;
+  const std::int64_t* div = g.div;
   const std::uint64_t mul1 = static_cast<std::uint64_t>(div[0]);
   const std::uint64_t mul2 = mul1 * static_cast<std::uint64_t>(div[1]);
   const std::uint64_t cells = mul2 * static_cast<std::uint64_t>(div[2]);

@@ -89,6 +89,15 @@ TEST(Pcd, CorruptAndTruncatedFilesAreClearErrors) {
                            "HEIGHT 3\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 12000000000\nDATA " << data << "\n1 2 3\n";
     EXPECT_NE(errorOf(huge).find("header is inconsistent"), std::string::npos) << data << ": " << errorOf(huge);
   }
+  // ASCII data that is not a number (PCL reads it as 0): refused with its line
+  const std::string words = (dir / "words.pcd").string();
+  std::ofstream(words) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\n"
+                          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n1 two 3\n";
+  EXPECT_EQ(errorOf(words), words + ": line 12: 'two' is not a number");
+  const std::string nan = (dir / "nan.pcd").string();
+  std::ofstream(nan) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\n"
+                        "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\nnan nan nan\n";
+  EXPECT_EQ(errorOf(nan), "no error");
   const std::string twice = (dir / "twice.pcd").string();
   std::ofstream(twice) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4294967296\nPOINTS 1\nDATA ascii\n1 2 3\n";

@@ -38,6 +38,24 @@ TEST(Pipeline, BuffersAreReusedAcrossFrames) {
   EXPECT_GE(p.lastTiming().total_ms, p.lastTiming().sor_ms);
 }
 
+TEST(Pipeline, TheReferencePathRefusesWhatTheDefaultPathRefuses) {
+  Cloud far;
+  far.push_back(Point(0.f, 0.f, 0.f));
+  far.push_back(Point(1e30f, 0.f, 0.f));
+  for (bool reference : {false, true}) {
+    PipelineConfig c;
+    c.reference_pcl = reference;
+    Pipeline p(c);
+    Cloud out;
+    try {
+      p.run(far, out);
+      ADD_FAILURE() << "no error, reference_pcl " << reference;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("voxel index overflow"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(HeightCut, BoundaryAndNonFinite) {
   Cloud c;
   c.push_back(Point(0, 0, 1.35f));                     // kept: not higher than 1.35

@@ -23,8 +23,18 @@ class VoxelGrid {
   float leaf() const { return leaf_m_; }
   /// Filters `in` into `out` (unorganized, is_dense). `out` must not alias `in`.
   void filter(const Cloud& in, Cloud& out);
+  /// Throws the Error filter() would for `in` (voxel indices or a grid out of range), without
+  /// filtering: the same refusal for PCL's VoxelGrid, which would return the input unfiltered.
+  void check(const Cloud& in) const;
 
  private:
+  struct Grid {
+    std::size_t finite = 0;     // points with three finite coordinates
+    std::int64_t min_b[3]{};    // smallest voxel index per axis
+    std::int64_t div[3]{};      // voxels per axis
+  };
+  Grid grid(const Cloud& in) const;
+
   float leaf_m_;
   float inverse_leaf_;
   std::vector<std::uint64_t> keys_, sorted_keys_, keys_tmp_;
