@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios, assignments;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool quiet = false;
+  bool quiet = false, strict = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--strict", strict, "refuse a scenario file whose goal no path reaches (default: a warning)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -236,6 +237,12 @@ int main(int argc, char** argv) {
         } else {
           t.env.scenario.fixed = sim::loadScenario(name);
           t.label = fs::path(name).stem().string();
+          // A goal that no path reaches makes every episode a timeout: said before they run.
+          if (!sim::isSolvable(*t.env.scenario.fixed, t.env.robot.body, 0.05, 0.05, t.env.reward.goal_tolerance_m)) {
+            const std::string what = name + ": no collision-free path from the start to the goal for the robot's body";
+            if (strict) throw nav::Error(what + " (--strict)");
+            std::fprintf(stderr, "drqn-eval: warning: %s; its episodes can only time out or collide\n", what.c_str());
+          }
         }
         t.env.validate();
         if (model_policy) model_policy->checkCompatible(t.env);

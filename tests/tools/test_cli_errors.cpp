@@ -1,8 +1,11 @@
 // The drivers' refusals of a bad number name the option and state the bound in words; a negative
 // seed or an out-of-range level is refused, not wrapped or accepted.
 #include "run.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 namespace {
 
@@ -33,4 +36,21 @@ TEST(CliErrors, BoundsAreStatedInWords) {
   expectRefusal(kSim + " depth --random -2 --out x.png", "--random: must be a whole number 0 or more, got '-2'");
   expectRefusal(kTrain + " --config " + kTiny + " --out x --max-wall-s -3", "--max-wall-s: must be at least 0, got -3");
   expectRefusal(kTrain + " --config " + kTiny + " --out x --seed -1", "--seed: must be a whole number 0 or more");
+}
+
+TEST(CliErrors, AnUnreachableGoalIsAWarningAndUnderStrictARefusal) {
+  const std::string walled = (drqn::test::tempDir() / "walled.yaml").string();
+  std::ofstream(walled) << "format: drqn-scenario/1\narena: {size: [6, 6]}\nstart: {x: -2, y: 0}\ngoal: {x: 2, y: 0}\n"
+                           "obstacles:\n  - {type: box, center: [0, 0], size: [0.2, 6], height: 1}\n";
+  const std::string eval = kEval + " --model " + kModel + " --scenario " + walled + " --episodes 1 --quiet";
+  const auto warned = run(eval);
+  EXPECT_EQ(warned.exit_code, 0) << warned.output;
+  EXPECT_NE(warned.output.find("drqn-eval: warning: " + walled + ": no collision-free path from the start to the goal"),
+            std::string::npos)
+      << warned.output;
+  expectRefusal(eval + " --strict", walled + ": no collision-free path from the start to the goal for the robot's body (--strict)");
+  const auto open = run(kEval + " --model " + kModel + " --scenario " + std::string(DRQN_SOURCE_DIR) +
+                        "/data/scenarios/office_1.yaml --episodes 1 --quiet --strict");
+  EXPECT_EQ(open.exit_code, 0) << open.output;
+  EXPECT_EQ(open.output.find("warning"), std::string::npos) << open.output;
 }
