@@ -65,6 +65,7 @@ CameraMount CameraMount::fromYaml(const YAML::Node& node, const CameraMount& sta
   if (node["roll"]) m.roll_rad = finiteValue(node, "roll", "camera mount") * kDegToRad;
   if (node["pitch"]) m.pitch_rad = finiteValue(node, "pitch", "camera mount") * kDegToRad;
   if (node["yaw"]) m.yaw_rad = finiteValue(node, "yaw", "camera mount") * kDegToRad;
+  m.validate();
   return m;
 }
 
@@ -78,7 +79,26 @@ CameraMount CameraMount::fromValues(const std::vector<double>& values) {
   CameraMount m;
   m.x_m = values[0], m.y_m = values[1], m.z_m = values[2];
   m.roll_rad = values[3] * kDegToRad, m.pitch_rad = values[4] * kDegToRad, m.yaw_rad = values[5] * kDegToRad;
+  m.validate();
   return m;
+}
+
+void CameraMount::validate() const {
+  auto check = [](const char* field, double v, double lo, double hi, const char* unit, bool open_lo) {
+    if (!std::isfinite(v) || v > hi || v < lo || (open_lo && v == lo)) {
+      std::ostringstream os;
+      os << "camera mount: " << field << " = " << v << " " << unit << " is outside " << (open_lo ? "(" : "[") << lo
+         << ", " << hi << "]";
+      throw Error(os.str());
+    }
+  };
+  const double deg = 1.0 / kDegToRad;
+  check("z", z_m, 0.0, 3.0, "m (the camera must be above the floor)", true);
+  check("x", x_m, -2.0, 2.0, "m", false);
+  check("y", y_m, -2.0, 2.0, "m", false);
+  check("pitch", pitch_rad * deg, -90.0, 90.0, "deg", false);
+  check("roll", roll_rad * deg, -180.0, 180.0, "deg", false);
+  check("yaw", yaw_rad * deg, -180.0, 180.0, "deg", false);
 }
 
 double DepthCamera::fx() const { return 0.5 * width / std::tan(0.5 * hfov_rad); }
@@ -98,6 +118,7 @@ void DepthCamera::validate() const {
   if (!(vfov_rad > 0 && vfov_rad < 3.1)) fail("vfov (rad)", vfov_rad);
   if (!(min_range_m >= 0)) fail("min_range", min_range_m);
   if (!(max_range_m > min_range_m) || !std::isfinite(max_range_m)) fail("max_range", max_range_m);
+  mount.validate();
 }
 
 DepthCamera DepthCamera::fromYaml(const YAML::Node& node) { return fromYaml(node, DepthCamera{}); }

@@ -223,6 +223,17 @@ void validate(const Scenario& s, const RobotBody& body) {
     fail("start", "outside the arena (" + num(s.start_x_m) + ", " + num(s.start_y_m) + ")");
   if (!inside(s.goal_x_m, s.goal_y_m))
     fail("goal", "outside the arena (" + num(s.goal_x_m) + ", " + num(s.goal_y_m) + ")");
+  constexpr double kMaxObstacleSpeed = 5.0;  // m/s: faster than anything that moves indoors
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const MotionSpec& m = s.obstacles[i].motion;
+    const std::string f = "obstacles[" + std::to_string(i) + "].";
+    if (m.speed_mps > kMaxObstacleSpeed)
+      fail(f + "motion.speed", "faster than " + num(kMaxObstacleSpeed) + " m/s (value " + num(m.speed_mps) + ")");
+    for (const auto& w : m.waypoints) {
+      if (!inside(w[0], w[1]))
+        fail(f + "motion.waypoints", "waypoint (" + num(w[0]) + ", " + num(w[1]) + ") outside the arena");
+    }
+  }
   std::vector<Primitive> prims = wallsOf(s.arena);
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     for (const Primitive& p : primitivesOf(s.obstacles[i], static_cast<int>(i))) prims.push_back(p);

@@ -56,6 +56,26 @@ TEST(CameraMount, FromValuesInDegrees) {
   }
 }
 
+TEST(CameraMount, AMountNoRobotCouldCarryIsNamed) {
+  auto errorOf = [](const std::string& yaml) {
+    try {
+      CameraMount::fromYaml(YAML::Load(yaml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(errorOf("{z: -0.1}"), "camera mount: z = -0.1 m (the camera must be above the floor) is outside (0, 3]");
+  EXPECT_EQ(errorOf("{z: 0}"), "camera mount: z = 0 m (the camera must be above the floor) is outside (0, 3]");
+  EXPECT_EQ(errorOf("{pitch: 1e6}"), "camera mount: pitch = 1e+06 deg is outside [-90, 90]");
+  EXPECT_EQ(errorOf("{x: 5}"), "camera mount: x = 5 m is outside [-2, 2]");
+  EXPECT_EQ(errorOf("{yaw: -180, pitch: -90, z: 3}"), "no error");
+  EXPECT_THROW(CameraMount::fromValues({0, 0, -1, 0, 15, 0}), Error);
+  DepthCamera c;
+  c.mount.pitch_rad = 2.0;  // 115 degrees
+  EXPECT_THROW(c.validate(), Error);
+}
+
 TEST(DepthCamera, IntrinsicsFromTheFieldOfView) {
   DepthCamera cam;  // 80 x 60, 57 x 43 degrees
   EXPECT_NEAR(cam.fx(), 40.0 / std::tan(28.5 * kPi / 180), 1e-9);

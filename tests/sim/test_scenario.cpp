@@ -74,6 +74,16 @@ TEST(ScenarioYaml, DuplicatedKeyNamesFileLineAndKey) {
             "bad.yaml:6: duplicate key 'x' (first on line 6)");
 }
 
+TEST(ScenarioYaml, AMovingObstacleOutOfRangeNamesFileLineAndField) {
+  const std::string moving = std::string(kHeader) + "obstacles:\n  - {type: cylinder, center: [1, 1], radius: 0.2, height: 1,\n"
+                             "     motion: {speed: ";
+  EXPECT_EQ(errorOf(moving + "1e30, waypoints: [[1, 2]]}}\n"),
+            "bad.yaml:7: field 'obstacles[0].motion.speed': faster than 5 m/s (value 1e+30)");
+  EXPECT_EQ(errorOf(moving + "0.5, waypoints: [[1, 2], [9, 0]]}}\n"),
+            "bad.yaml:7: field 'obstacles[0].motion.waypoints': waypoint (9, 0) outside the arena");
+  EXPECT_EQ(errorOf(moving + "0.5, waypoints: [[1, 2], [-2, 0]]}}\n"), "");
+}
+
 TEST(ScenarioYaml, NegativeSizeNamesFileLineAndField) {
   const std::string msg = errorOf(std::string(kHeader) +
                                   "obstacles:\n"

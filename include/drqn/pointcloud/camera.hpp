@@ -36,6 +36,9 @@ struct CameraMount {
   /// From six values x, y, z (m), roll, pitch, yaw (degrees), the command lines' `--mount`.
   /// Throws Error naming the count or the non-finite value.
   static CameraMount fromValues(const std::vector<double>& values);
+  /// Throws Error naming the field unless the mount is one a robot could carry: z in (0, 3] m
+  /// (above the floor), x and y within 2 m, pitch within ±90°, roll and yaw within ±180°.
+  void validate() const;
 };
 
 /// Pinhole depth camera with a valid range. Pixel (u, v), u to the right and v down, has its
