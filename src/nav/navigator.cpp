@@ -42,6 +42,7 @@ struct Navigator::Impl {
   sim::Perception perception;
   bool has_last = false;
   double last_stamp = 0.0, last_odom_stamp = 0.0;
+  double blind_since = -1.0;  // stamp of the first of the current run of frames without a finite point; -1: none
   sim::Pose2D last_pose;
   Command last_command;
   bool aligning = true;  // since the last reset: the goal has not yet come within turn_in_place_rad
@@ -91,6 +92,7 @@ struct Navigator::Impl {
     }
     scan.reset();
     has_last = false;
+    blind_since = -1.0;
     last_command = {};
     aligning = true;
   }
@@ -164,6 +166,15 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     d.goal_bearing_rad = state[1];
 
     if (m.has_last && !(stamp > m.last_stamp)) {
+      if (m.last_stamp - stamp > cfg.max_frame_gap_s) {
+        // Not a late frame: the clock was set back (a restarted driver, a replayed bag). The
+        // Navigator starts over on the new clock, as after reset(); this frame is ignored.
+        const double back = m.last_stamp - stamp;
+        m.clear();
+        return stop(NavStatus::TimeWentBackwards, "stamp " + num6(stamp) + " s is " + num6(back) +
+                                                      " s before the previous frame's: the clock was set back; "
+                                                      "started over on it, frame ignored");
+      }
       return stop(NavStatus::TimeWentBackwards, "stamp " + num6(stamp) + " s is not after the previous frame's " +
                                                     num6(m.last_stamp) + " s: frame ignored");
     }
@@ -215,6 +226,18 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     d.ms_filter = m.perception.lastTiming().filter_ms;
     d.ms_costmap = m.perception.lastTiming().costmap_ms;
     d.costmap = m.perception.costmap().image();
+
+    // No valid point (a camera nearer than its minimum range to a wall, or failing): the
+    // policy drives on the costmap's memory; the note says for how long.
+    std::size_t finite_points = 0;
+    for (const auto& p : cloud.points) finite_points += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    if (finite_points > 0) {
+      m.blind_since = -1.0;
+    } else {
+      if (m.blind_since < 0.0) m.blind_since = stamp;
+      note += std::string(note.empty() ? "" : "; ") + "no valid depth point for " + num6(stamp - m.blind_since) +
+              " s: driving on the costmap memory";
+    }
 
     if (d.goal_distance_m < cfg.goal_tolerance_m) {
       return stop(NavStatus::GoalReached, "goal reached: " + num6(d.goal_distance_m) + " m < " +

@@ -4,8 +4,8 @@ drqn_test(test_nav_configs SOURCES test_configs.cpp DEPS drqn::nav)
 # Training runs of seconds to a minute: outside the sanitizer job's unit label.
 drqn_test(test_nav_train SOURCES test_trainer.cpp DEPS drqn::nav LABELS slow)
 drqn_test(test_nav_baselines SOURCES test_baselines.cpp DEPS drqn::nav LABELS slow)
-# drqn::Navigator: equality with the closed-loop environment, bad and real-world input.
-drqn_test(test_navigator SOURCES test_navigator.cpp test_navigator_input.cpp DEPS drqn::nav)
+# drqn::Navigator: equality with the closed-loop environment, bad and real-world input, faults.
+drqn_test(test_navigator SOURCES test_navigator.cpp test_navigator_input.cpp test_navigator_faults.cpp DEPS drqn::nav)
 # Bounded fuzzing (a few seconds each, fixed seeds) of the recording's CSV readers and of PCD frames.
 drqn_test(test_recording_fuzz SOURCES test_recording_fuzz.cpp DEPS drqn::nav)
 # tools/compare.sh end to end on a tiny budget: training, evaluation, tables and curves.

@@ -107,6 +107,8 @@ struct NavigatorConfig {
   double stale_cloud_s = 0.5;
   /// A gap between consecutive frames longer than this restarts the frame history and the
   /// LSTM state (the costmap memory is kept), s.
+  /// A stamp earlier than the previous frame's by more than this is a clock set back: that
+  /// frame is ignored (TimeWentBackwards) and the Navigator starts over, as after reset().
   double max_frame_gap_s = 1.0;
   /// Odometry moving farther than the robot's top speeds (0.6 m/s, 0.9 rad/s) allow since
   /// the previous frame, plus these margins, is a PoseJump.
