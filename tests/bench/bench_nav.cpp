@@ -12,6 +12,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <string>
 
@@ -20,14 +22,26 @@ namespace {
 const std::string kModel = std::string(DRQN_SOURCE_DIR) + "/data/models/drqn.bin";
 
 void BM_NavigatorUpdate(benchmark::State& state) {
-  const int width = static_cast<int>(state.range(0));
+  // Arg: the image width (640 or 80), or 2000000: the 640x480 frame repeated to 2M points,
+  // the worst case the Navigator is specified for.
+  const bool huge = state.range(0) == 2000000;
+  const int width = huge ? 640 : static_cast<int>(state.range(0));
   const std::string name = width == 80 ? "kinect_like_80x60.pcd" : "kinect_like.pcd";
-  const auto cloud = drqn::pointcloud::loadPcd(std::string(DRQN_SOURCE_DIR) + "/data/samples/" + name);
+  auto cloud = drqn::pointcloud::loadPcd(std::string(DRQN_SOURCE_DIR) + "/data/samples/" + name);
+  if (huge) {
+    const auto frame = cloud;
+    cloud.points.reserve(2000000);
+    while (cloud.size() < 2000000) cloud.points.insert(cloud.points.end(), frame.points.begin(), frame.points.end());
+    cloud.points.resize(2000000);
+    cloud.width = 2000000;
+    cloud.height = 1;
+    cloud.is_dense = false;
+  }
   drqn::rl::setThreads(1);
   drqn::NavigatorConfig cfg;
   cfg.intrinsics = drqn::CameraIntrinsics::kinectV1(width, width * 3 / 4);
   drqn::Navigator nav(kModel, cfg);
-  double filter = 0, costmap = 0, policy = 0, kept = 0;
+  double filter = 0, costmap = 0, policy = 0, kept = 0, worst = 0;
   int k = 0;
   for (auto _ : state) {
     const double t = 0.2 * k++;
@@ -41,6 +55,7 @@ void BM_NavigatorUpdate(benchmark::State& state) {
       break;
     }
     filter += r.diag.ms_filter, costmap += r.diag.ms_costmap, policy += r.diag.ms_policy;
+    worst = std::max(worst, r.diag.ms_total);
     kept += static_cast<double>(r.diag.points_kept);
     benchmark::DoNotOptimize(r.command);
   }
@@ -51,10 +66,11 @@ void BM_NavigatorUpdate(benchmark::State& state) {
   state.counters["filter_ms"] = filter / n;
   state.counters["costmap_ms"] = costmap / n;
   state.counters["policy_ms"] = policy / n;
+  state.counters["max_ms"] = worst;  // the slowest update of the run
 }
 
 }  // namespace
 
-BENCHMARK(BM_NavigatorUpdate)->Arg(640)->Arg(80)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_NavigatorUpdate)->Arg(640)->Arg(80)->Arg(2000000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();
