@@ -19,6 +19,8 @@
        doc="seconds between Navigator updates; -1 takes the control period of the config"/>
   <arg name="odom_wait" default="0.1"
        doc="wall seconds a cloud waits for odometry at or after its stamp"/>
+  <arg name="stale_after" default="0.5"
+       doc="wall seconds without a cloud after which a moving robot is stopped (status no_cloud); 0: off"/>
   <arg name="output" default="screen"/>
 
   <node pkg="drqn_ros" type="drqn_ros_node" name="drqn_navigator" output="$(arg output)"
@@ -32,5 +34,6 @@
     <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
     <param name="update_period" type="double" value="$(arg update_period)"/>
     <param name="odom_wait" type="double" value="$(arg odom_wait)"/>
+    <param name="stale_after" type="double" value="$(arg stale_after)"/>
   </node>
 </launch>

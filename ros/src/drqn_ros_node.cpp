@@ -41,6 +41,7 @@ struct NodeParams {
   double update_period = -1.0;         ///< s; <= 0: the config's control period
   double period_tolerance = 0.02;      ///< s a cloud may come early and still pass
   double odom_wait = 0.1;              ///< wall s a cloud waits for odometry at/after its stamp
+  double stale_after = 0.5;            ///< wall s without a cloud after which a moving robot is stopped; 0: off
   bool costmap_in_odom_frame = true;   ///< OccupancyGrid in the odometry frame (else the base frame)
   std::string base_frame = "base_link";  ///< when the odometry has no child_frame_id
 
@@ -59,6 +60,7 @@ struct NodeParams {
     pnh.param("update_period", p.update_period, p.update_period);
     pnh.param("period_tolerance", p.period_tolerance, p.period_tolerance);
     pnh.param("odom_wait", p.odom_wait, p.odom_wait);
+    pnh.param("stale_after", p.stale_after, p.stale_after);
     pnh.param("costmap_in_odom_frame", p.costmap_in_odom_frame, p.costmap_in_odom_frame);
     pnh.param("base_frame", p.base_frame, p.base_frame);
     if (p.model.empty()) throw std::runtime_error("parameter ~model (the model file) is not set");
@@ -69,6 +71,9 @@ struct NodeParams {
     }
     if (!(p.odom_wait >= 0.0) || !std::isfinite(p.odom_wait)) {
       throw std::runtime_error("parameter ~odom_wait must be >= 0, got " + std::to_string(p.odom_wait));
+    }
+    if (!(p.stale_after >= 0.0) || !std::isfinite(p.stale_after)) {
+      throw std::runtime_error("parameter ~stale_after must be >= 0, got " + std::to_string(p.stale_after));
     }
     return p;
   }
@@ -132,6 +137,9 @@ class NavigatorNode {
     wait_timer_ = nh.createWallTimer(ros::WallDuration(std::max(params_.odom_wait, 1e-3)),
                                      &NavigatorNode::onOdometryWaitOver, this,
                                      /*oneshot=*/true, /*autostart=*/false);
+    if (params_.stale_after > 0.0) {
+      stale_timer_ = nh.createWallTimer(ros::WallDuration(0.25 * params_.stale_after), &NavigatorNode::onStaleCheck, this);
+    }
     const NavigatorConfig& c = navigator_.config();
     ROS_INFO_STREAM("drqn_ros_node: model " << params_.model << ", config "
                     << (params_.config.empty() ? std::string("(defaults)") : params_.config)
@@ -160,6 +168,7 @@ class NavigatorNode {
   }
 
   void publishStop(const ros::Time& stamp, const std::string& why, const std::string& fields) {
+    moving_ = false;
     cmd_pub_.publish(twistFromCommand(Command{}));
     std::ostringstream os;
     os << "stamp=" << seconds(stamp.toSec()) << " v=0 omega=0";
@@ -214,6 +223,7 @@ class NavigatorNode {
       }
       return;
     }
+    last_cloud_wall_ = ros::WallTime::now();
     const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
     if (!gate_.accept(stamp.toSec())) return;
     // A cloud still waiting for its odometry goes now, with the odometry there is.
@@ -232,6 +242,19 @@ class NavigatorNode {
 
   void onOdometryWaitOver(const ros::WallTimerEvent&) {
     if (pending_) process();
+  }
+
+  // No cloud for ~stale_after wall seconds while the last command moves the robot: the camera
+  // (or its driver) stopped; stop the robot once, until a cloud comes again.
+  void onStaleCheck(const ros::WallTimerEvent&) {
+    if (!moving_ || last_cloud_wall_.isZero()) return;
+    const double quiet = (ros::WallTime::now() - last_cloud_wall_).toSec();
+    if (quiet < params_.stale_after) return;
+    ROS_WARN_STREAM("drqn_ros_node: no cloud on " << cloud_sub_.getTopic() << " for " << quiet << " s: stop");
+    moving_ = false;
+    publishStop(ros::Time::now(), "no_cloud",
+                "message=" + quoted("no cloud for " + std::to_string(quiet) + " s (~stale_after " +
+                                    std::to_string(params_.stale_after) + " s)"));
   }
 
   void process() {
@@ -274,6 +297,7 @@ class NavigatorNode {
       last_stamp_ = stamp.toSec();
     }
     cmd_pub_.publish(twistFromCommand(result.command));
+    moving_ = result.command.v != 0.0 || result.command.omega != 0.0;
     if (d.status != NavStatus::Ok && d.status != NavStatus::GoalReached) {
       ROS_WARN_STREAM_THROTTLE(1.0, "drqn_ros_node: " << toString(d.status) << ": " << d.message);
     }
@@ -334,6 +358,9 @@ class NavigatorNode {
   ros::Publisher cmd_pub_, grid_pub_, image_pub_, status_pub_;
   ros::Subscriber cloud_sub_, odom_sub_, goal_sub_;
   ros::WallTimer wait_timer_;
+  ros::WallTimer stale_timer_;
+  ros::WallTime last_cloud_wall_;  // when the last cloud arrived (any, gated or not)
+  bool moving_ = false;            // the last command published moves the robot
 };
 
 }  // namespace

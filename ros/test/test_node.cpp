@@ -300,9 +300,14 @@ class NodeTest : public ::testing::Test {
   }
 
   /// Starts the node executable with private parameters `_name:=value`.
+  /// Without a `_stale_after` among them the cloud watchdog is off: the tests pace the clouds by
+  /// their own work.
   void startNode(const std::vector<std::string>& params) {
     std::vector<std::string> argv = {DRQN_ROS_NODE_EXE, "__name:=drqn_navigator",
                                      "_model:=" + kModel, "_config:=" + nav_cfg_path_};
+    bool watchdog = false;
+    for (const auto& p : params) watchdog |= p.rfind("_stale_after:=", 0) == 0;
+    if (!watchdog) argv.push_back("_stale_after:=0");
     argv.insert(argv.end(), params.begin(), params.end());
     node_.start(argv, logPath("node"));
   }
@@ -531,6 +536,33 @@ TEST_F(NodeTest, CloudWaitsForItsOdometry) {
   EXPECT_EQ(twists_.size(), 3u);
 }
 
+// Clouds stop coming while the robot moves: after ~stale_after (0.5 s) the node stops it,
+// status no_cloud, once; the next cloud drives again.
+TEST_F(NodeTest, NoCloudForStaleAfterStopsTheRobot) {
+  startNode({"_odom_wait:=5.0", "_stale_after:=0.5"});
+  sim::Env env(env_cfg_);
+  env.reset(7);
+  const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
+  ASSERT_NO_FATAL_FAILURE(connectAndSendGoal(goal));
+  const NavResult r = playStep(env, goal);
+  ASSERT_EQ(r.diag.status, NavStatus::Ok);
+  ASSERT_TRUE(r.command.v != 0.0 || r.command.omega != 0.0) << "the first command is already a stop";
+  const std::size_t before = twists_.size();
+  const bool stopped = spinUntil(
+      [&] {
+        for (const auto& s : statuses_)
+          if (firstWord(s) == "no_cloud") return twists_.size() > before;
+        return false;
+      },
+      5.0);
+  ASSERT_TRUE(stopped) << "no stop within 5 s; node log:\n" << node_.log();
+  EXPECT_EQ(twists_.back().linear.x, 0.0);
+  EXPECT_EQ(twists_.back().angular.z, 0.0);
+  // One stop, not one per check.
+  spinUntil([] { return false; }, 1.0);
+  EXPECT_EQ(twists_.size(), before + 1);
+}
+
 // A cloud with no odometry ever received: a stop, status no_odometry.
 TEST_F(NodeTest, NoOdometryGivesAStop) {
   startNode({"_odom_wait:=0.5"});
@@ -554,7 +586,7 @@ TEST_F(NodeTest, NoOdometryGivesAStop) {
 // The launch file starts the same node (found by roslaunch in the build tree's package layout),
 // which answers like the reference.
 TEST_F(NodeTest, LaunchFileStartsTheNode) {
-  launchNode({"odom_wait:=5.0", "output:=log"});
+  launchNode({"odom_wait:=5.0", "stale_after:=0", "output:=log"});
   sim::Env env(env_cfg_);
   env.reset(7);
   const Goal goal{env.scenario().goal_x_m, env.scenario().goal_y_m};
