@@ -110,6 +110,10 @@ case_ drqn-eval "--set planner.inflatoin=0.3" --model "$model" --scenario office
 case_ KEEP="$w/run/model.bin" drqn-train "--config DIR/model.bin --out DIR" --config "$w/run/model.bin" --out "$w/run" --quiet
 case_ drqn-train "a bad --init (no folder left)" --config "$tiny" --init "$w/run/log.csv" --out "$w/newrun" --quiet
 case_ drqn-train "a key written twice" --config "$w/dupconfig.yaml" --out "$w/t2" --quiet
+case_ drqn-train "a folder as --config" --config "$w" --out "$w/t6" --quiet
+case_ drqn-sim "a folder as --config" depth --random 1 --config "$w" --out "$w/o.png"
+case_ drqn-costmap "a folder as --config" "$w/cloud.pcd" "$w/o.png" --config "$w"
+case_ drqn-eval "a folder as --dwa-config" --model "$model" --policy dwa --dwa-config "$w" --scenario office --episodes 1
 case_ drqn-train "a YAML syntax error" --config "$w/syntax.yaml" --out "$w/t3" --quiet
 case_ drqn-train "--max-wall-s -3" --config "$tiny" --out "$w/t4" --max-wall-s -3
 case_ drqn-train "--seed -1" --config "$tiny" --out "$w/t5" --seed -1

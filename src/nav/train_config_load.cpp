@@ -107,6 +107,7 @@ TrainConfig TrainConfig::load(const std::string& path) {
       throw Error(chain.back().path + ": inherit: a cycle (" + cycle + file + ")");
     }
     seen.push_back(canonical);
+    if (fs::is_directory(file)) throw Error(file + ": is a folder, not a training configuration");
     std::ifstream in(file, std::ios::binary);
     std::stringstream text;
     text << in.rdbuf();

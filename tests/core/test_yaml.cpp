@@ -26,3 +26,12 @@ TEST(Yaml, TheSameKeyInDifferentMapsIsFine) {
   EXPECT_EQ(errorOf("a: {x: 1}\nb: {x: 2}\nc: [{x: 1}, {x: 2}]\n"), "");
   EXPECT_EQ(drqn::core::parseYaml("a: 1\nb: 2\n")["b"].as<int>(), 2);
 }
+
+TEST(Yaml, AFolderIsRefusedByName) {
+  try {
+    drqn::core::loadYamlFile(testing::TempDir());
+    ADD_FAILURE() << "a folder was read";
+  } catch (const YAML::Exception& e) {
+    EXPECT_STREQ(e.what(), "is a folder, not a YAML file");
+  }
+}

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <map>
 #include <string>
 
@@ -36,8 +37,11 @@ inline YAML::Node parseYaml(const std::string& text) {
   return root;
 }
 
-/// YAML::LoadFile with duplicate keys refused.
+/// YAML::LoadFile with duplicate keys refused; a folder is refused by name (yaml-cpp would
+/// report an stream error).
 inline YAML::Node loadYamlFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw YAML::Exception(YAML::Mark::null_mark(), "is a folder, not a YAML file");
   YAML::Node root = YAML::LoadFile(path);
   refuseDuplicateKeys(root);
   return root;
