@@ -166,10 +166,20 @@ case_ drqn-make-sample "--seed -1" --seed -1 --out "$w/s.pcd"
   echo
   echo "## Fuzzing"
   echo
-  echo "Bounded, seeded fuzz runs of the readers are unit tests, so they run in CI in the release build"
-  echo "and under ASan+UBSan (\`bash tools/test.sh --sanitize\`): \`RecordingFuzz.PosesCsvReaderNeverCrashes\`,"
-  echo "\`RecordingFuzz.ActionsCsvReaderNeverCrashes\`, \`RecordingFuzz.PcdReaderNeverCrashes\`"
-  echo "(tests/nav/test_recording_fuzz.cpp)."
+  echo "Bounded, seeded fuzz runs of the readers (tests/nav/test_recording_fuzz.cpp: byte flips,"
+  echo "insertions, deletions, truncations, duplicated lines, odd number tokens; each reader returns a"
+  echo "well-formed result or throws its error naming the file, at most 4 000 cases or 3 s each) are"
+  echo "unit tests: CI runs them in the release build and under ASan+UBSan (\`bash tools/test.sh"
+  echo "--sanitize\`). The cases of this build's run:"
+  echo
+  fuzz=$build/tests/nav/test_recording_fuzz
+  if [ -x "$fuzz" ]; then
+    echo "| reader | cases, seed, outcome |"
+    echo "| --- | --- |"
+    "$fuzz" 2>/dev/null | grep ' cases (seed ' | sed 's/^\([^:]*\): \(.*\)$/| \1 | \2 |/'
+  else
+    echo "(not built: $fuzz)"
+  fi
 } > "$out.tmp"
 mv "$out.tmp" "$out"
 echo "$out: ${#rows[@]} cases, $counts_error clear errors, $counts_warning warnings, $counts_handled handled, $counts_crash crashes, $lost inputs overwritten"

@@ -201,7 +201,11 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
         if (!conv.IsSequence() || conv.size() != 3) {
           throw Error("architecture.convs: each entry is [filters, kernel, stride]" + where(conv));
         }
-        n.convs.push_back({conv[0].as<int>(), conv[1].as<int>(), conv[2].as<int>()});
+        try {
+          n.convs.push_back({conv[0].as<int>(), conv[1].as<int>(), conv[2].as<int>()});
+        } catch (const YAML::Exception&) {
+          throw Error("architecture.convs: each entry is three integers [filters, kernel, stride]" + where(conv));
+        }
       }
     }
     read(arch, "architecture", "lstm_hidden", n.lstm_hidden);

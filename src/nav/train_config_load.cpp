@@ -152,6 +152,8 @@ TrainConfig TrainConfig::load(const std::string& path) {
     return fromYaml(merged, fs::path(path).parent_path().string());
   } catch (const Error& e) {
     throw Error(attribute(e.what(), chain));
+  } catch (const YAML::Exception& e) {  // a value of the wrong type that a reader did not name
+    throw Error(attribute(e.what(), chain));
   }
 }
 

@@ -1,9 +1,13 @@
-// Bounded fuzzing of the readers a replay trusts: poses.csv and actions.csv (recording.hpp) and
-// PCD frames (pointcloud::loadPcd). Valid files are mutated with a fixed seed (byte flips,
+// Bounded fuzzing of the readers a user's files reach: poses.csv and actions.csv
+// (recording.hpp), PCD frames (pointcloud::loadPcd), scenario and training-configuration YAML,
+// and model files (rl::loadModel). Valid files are mutated with a fixed seed (byte flips,
 // insertions, deletions, truncation, duplicated lines, odd number tokens); every reader must
 // either return a well-formed result or throw its documented error type — never crash, hang,
 // or throw anything else. Each fuzzer stops after a fixed number of cases or a few seconds.
 #include "drqn/nav/recording.hpp"
+#include "drqn/nav/train_config.hpp"
+#include "drqn/rl/serialize.hpp"
+#include "drqn/sim/scenario.hpp"
 
 #include "drqn/pointcloud/io.hpp"
 #include "temp_dir.hpp"
@@ -208,6 +212,93 @@ TEST(RecordingFuzz, PcdReaderNeverCrashes) {
     }
   });
   std::printf("pcd: %d cases (seed %llu): %d accepted, %d rejected\n", cases, static_cast<unsigned long long>(kSeed + 2),
+              accepted, rejected);
+  EXPECT_GT(cases, 50);
+  EXPECT_GT(rejected, 0);
+}
+
+TEST(RecordingFuzz, ScenarioYamlReaderNeverCrashes) {
+  const std::string valid = sim::toYaml(sim::generateOffice(3));
+  ASSERT_NO_THROW(sim::parseScenario(valid, "fuzz.yaml"));
+  Mutator m(kSeed + 3);
+  int accepted = 0, rejected = 0;
+  const int cases = fuzzFor([&](int n) {
+    try {
+      const sim::Scenario s = sim::parseScenario(m.mutate(valid), "fuzz.yaml");
+      ++accepted;
+      ASSERT_NO_THROW(sim::validate(s)) << "case " << n;
+    } catch (const sim::Error& e) {
+      ++rejected;
+      ASSERT_EQ(std::string(e.what()).rfind("fuzz.yaml", 0), 0u) << e.what();
+    }
+  });
+  std::printf("scenario yaml: %d cases (seed %llu): %d accepted, %d rejected\n", cases,
+              static_cast<unsigned long long>(kSeed + 3), accepted, rejected);
+  EXPECT_GT(cases, 50);
+  EXPECT_GT(rejected, 0);
+}
+
+TEST(RecordingFuzz, TrainingConfigReaderNeverCrashes) {
+  std::ifstream in(std::string(DRQN_SOURCE_DIR) + "/data/configs/tiny.yaml");
+  const std::string valid((std::istreambuf_iterator<char>(in)), {});
+  const fs::path dir = drqn::test::tempDir() / "fuzz_config";
+  fs::create_directories(dir);
+  const fs::path p = dir / "case.yaml";
+  Mutator m(kSeed + 4);
+  int accepted = 0, rejected = 0;
+  const int cases = fuzzFor([&](int n) {
+    {
+      std::ofstream f(p, std::ios::binary | std::ios::trunc);
+      f << m.mutate(valid);
+    }
+    try {
+      nav::TrainConfig c = nav::TrainConfig::load(p.string());
+      c.validate();
+      ++accepted;
+    } catch (const std::exception& e) {
+      ++rejected;
+      ASSERT_NE(std::string(e.what()).find(p.string()), std::string::npos) << "case " << n << ": " << e.what();
+    }
+  });
+  std::printf("training config yaml: %d cases (seed %llu): %d accepted, %d rejected\n", cases,
+              static_cast<unsigned long long>(kSeed + 4), accepted, rejected);
+  EXPECT_GT(cases, 50);
+  EXPECT_GT(rejected, 0);
+}
+
+TEST(RecordingFuzz, ModelReaderNeverCrashes) {
+  // A small model; mutations of its header and of the whole file (the checksum catches most of
+  // the latter, the header's fields are read before it).
+  rl::NetworkConfig cfg = rl::drqnConfig();
+  cfg.convs = {{4, 8, 4}, {4, 4, 2}, {4, 3, 1}};
+  cfg.lstm_hidden = 8;
+  cfg.fc = {8};
+  const fs::path dir = drqn::test::tempDir() / "fuzz_model";
+  fs::create_directories(dir);
+  const fs::path good = dir / "good.bin";
+  rl::saveModel(rl::Network<float>(cfg, 1), good.string(), "note=fuzz\n");
+  std::ifstream in(good, std::ios::binary);
+  const std::string valid((std::istreambuf_iterator<char>(in)), {});
+  const fs::path p = dir / "case.bin";
+  Mutator m(kSeed + 5);
+  int accepted = 0, rejected = 0;
+  const int cases = fuzzFor([&](int n) {
+    const std::string head = valid.substr(0, 64);
+    const std::string text = n % 2 == 0 ? m.mutate(head) + valid.substr(64) : m.mutate(valid);
+    {
+      std::ofstream f(p, std::ios::binary | std::ios::trunc);
+      f << text;
+    }
+    try {
+      const rl::Network<float> net = rl::loadModel(p.string());
+      ++accepted;
+      ASSERT_GT(net.parameterCount(), 0u) << "case " << n;
+    } catch (const rl::Error& e) {
+      ++rejected;
+      ASSERT_NE(std::string(e.what()).find(p.string()), std::string::npos) << "case " << n << ": " << e.what();
+    }
+  });
+  std::printf("model: %d cases (seed %llu): %d accepted, %d rejected\n", cases, static_cast<unsigned long long>(kSeed + 5),
               accepted, rejected);
   EXPECT_GT(cases, 50);
   EXPECT_GT(rejected, 0);
