@@ -227,11 +227,9 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
     d.ms_costmap = m.perception.lastTiming().costmap_ms;
     d.costmap = m.perception.costmap().image();
 
-    // No valid point (a camera nearer than its minimum range to a wall, or failing): the
-    // policy drives on the costmap's memory; the note says for how long.
-    std::size_t finite_points = 0;
-    for (const auto& p : cloud.points) finite_points += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-    if (finite_points > 0) {
+    // No point through the filters (a camera nearer than its minimum range to a wall, or
+    // failing): the policy drives on the costmap's memory; the note says for how long.
+    if (d.points_kept > 0) {
       m.blind_since = -1.0;
     } else {
       if (m.blind_since < 0.0) m.blind_since = stamp;
