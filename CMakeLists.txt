@@ -50,7 +50,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/drqn/version.h
 
 # ---- modules: one target each, one folder each ------------------------------------------------
 add_subdirectory(src/core)  # header-only, needed by every module
-set(DRQN_MODULES pointcloud costmap rl sim nav)
+set(DRQN_MODULES pointcloud costmap rl perception sim nav)
 set(DRQN_ENABLE_MODULES "${DRQN_MODULES}" CACHE STRING
     "Modules to build (a subset speeds up work on one module; dependants need their deps)")
 foreach(module IN LISTS DRQN_ENABLE_MODULES)

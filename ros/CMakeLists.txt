@@ -8,8 +8,8 @@ set(drqn_ros_missing "")
 if(NOT DRQN_ROS_PKGS_FOUND)
   list(APPEND drqn_ros_missing "pkg-config modules roscpp std_msgs sensor_msgs geometry_msgs nav_msgs (Debian: libroscpp-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev)")
 endif()
-if(NOT TARGET drqn_nav)
-  list(APPEND drqn_ros_missing "the nav module (DRQN_ENABLE_MODULES=${DRQN_ENABLE_MODULES})")
+if(NOT TARGET drqn_deploy)
+  list(APPEND drqn_ros_missing "the nav module's drqn::deploy (DRQN_ENABLE_MODULES=${DRQN_ENABLE_MODULES})")
 endif()
 if(drqn_ros_missing)
   list(JOIN drqn_ros_missing "; " drqn_ros_missing_text)
@@ -36,10 +36,10 @@ endforeach()
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/models ${DRQN_ROS_DEVEL}/share/drqn/models SYMBOLIC)
 
 # Conversions between ROS messages and the project's types, and the node's pairing and pacing
-# logic (no roscore needed: unit-tested on their own).
+# logic (no roscore needed: unit-tested on their own). drqn::deploy: the node links no Bullet.
 add_library(drqn_ros_conversions STATIC src/conversions.cpp src/sync.cpp)
 target_include_directories(drqn_ros_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(drqn_ros_conversions PUBLIC drqn::nav PkgConfig::DRQN_ROS_PKGS)
+target_link_libraries(drqn_ros_conversions PUBLIC drqn::deploy PkgConfig::DRQN_ROS_PKGS)
 drqn_warnings(drqn_ros_conversions)
 drqn_sanitize(drqn_ros_conversions)
 

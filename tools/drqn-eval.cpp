@@ -1,13 +1,13 @@
 // drqn-eval: evaluates a trained model (or a built-in policy) on seeded episodes of the
 // random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
-#include "drqn/nav/controller.hpp"
-#include "drqn/nav/dwa.hpp"
-#include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/control/controller.hpp"
+#include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/eval/evaluate.hpp"
 #include "drqn/core/files.hpp"
 #include "drqn/core/keys.hpp"
-#include "drqn/nav/policy.hpp"
-#include "drqn/nav/scan.hpp"
-#include "drqn/nav/waypoint.hpp"
+#include "drqn/nav/control/policy.hpp"
+#include "drqn/nav/control/scan.hpp"
+#include "drqn/nav/control/waypoint.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/version.hpp"
 #include "drqn/core/yaml.hpp"
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios, assignments;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool quiet = false, strict = false;
+  bool quiet = false, strict = false, perception_report = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
@@ -103,6 +103,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-successes", max_successes, "successful episodes drawn per scenario")
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--perception-report", perception_report,
+               "audit every step's costmap against the simulator's ground truth: the true obstacle cells near "
+               "the robot shown as obstacle, unknown or free, by whether the camera had them in view for 3 "
+               "frames, and the same for each collision (docs/results.md)");
   app.add_flag("--strict", strict, "refuse a scenario file whose goal no path reaches (default: a warning)");
   try {
     app.parse(argc, argv);
@@ -252,7 +256,7 @@ int main(int argc, char** argv) {
     if (!traj_dir.empty()) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
-    std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines;
+    std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines, perception_lines;
     std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps,goal_distance_m\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
@@ -260,6 +264,7 @@ int main(int argc, char** argv) {
       opt.episodes = episodes;
       opt.first_seed = seed;
       opt.threads = threads;
+      opt.perception_report = perception_report;
       if (!quiet) {
         opt.progress = [&](int done, int total) {
           if (tty) {
@@ -325,6 +330,11 @@ int main(int argc, char** argv) {
           speeds += part;
         }
         speed_lines.push_back(speeds);
+      }
+      if (perception_report) {
+        nav::PerceptionReport report;
+        for (const auto& r : results) report.add(r.perception);
+        perception_lines.push_back(nav::perceptionReportText(t.label, report));
       }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
@@ -436,6 +446,11 @@ int main(int argc, char** argv) {
     if (!collision_lines.empty()) {
       std::cout << "where the robot hit (the costmap it acted on):\n";
       for (const auto& l : collision_lines) std::cout << "  " << l << "\n";
+    }
+    if (!perception_lines.empty()) {
+      std::cout << "the costmap against the ground truth (cell-steps within 0.5 m of the robot; collisions by the "
+                   "strongest state under the robot):\n";
+      for (const auto& l : perception_lines) std::cout << l;
     }
     if (!failures_path.empty()) writeFileAtomically(failures_path, failures_csv);
     if (!json_path.empty()) writeFileAtomically(json_path, nav::metricsJson(all));

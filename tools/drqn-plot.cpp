@@ -1,7 +1,7 @@
 // drqn-plot: learning curves of one or several drqn-train runs on one PNG (the paper's Fig. 4).
 #include "drqn/core/files.hpp"
-#include "drqn/nav/plot.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/eval/plot.hpp"
+#include "drqn/nav/control/policy.hpp"
 #include "drqn/version.hpp"
 
 #include "common/cli_checks.hpp"

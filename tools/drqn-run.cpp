@@ -13,8 +13,8 @@
 // complete.
 #include "drqn/core/files.hpp"
 #include "drqn/costmap.hpp"
-#include "drqn/nav/navigator.hpp"
-#include "drqn/nav/recording.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
+#include "drqn/nav/deploy/recording.hpp"
 #include "drqn/sim/render.hpp"
 #include "drqn/sim/scenario.hpp"
 

@@ -27,8 +27,8 @@
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/sim.hpp"
 #ifdef DRQN_SIM_WITH_NAV
-#include "drqn/nav/navigator.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
+#include "drqn/nav/control/policy.hpp"
 #include "drqn/core/yaml.hpp"
 #endif
 
@@ -183,7 +183,7 @@ std::string recordInto(const EnvConfig& cfg, const Scenario& scenario, std::uint
   writeText((tmp / "actions.csv").string(), actions.str());
   writeText((tmp / "navigator.yaml").string(),
             "# drqn::NavigatorConfig that sees what the recording environment saw\n" +
-                drqn::NavigatorConfig::fromEnv(cfg).toYaml());
+                drqn::NavigatorConfig::fromSensing(cfg, cfg.reward.goal_tolerance_m).toYaml());
   saveScenario((tmp / "scenario.yaml").string(), scenario);
   std::ostringstream meta;
   meta << "# drqn recording (docs/deployment.md)\n"

@@ -1,7 +1,7 @@
 // drqn-train: trains the double (dueling) DRQN — or a DQN baseline — with curriculum learning
 // in the simulator, from one YAML configuration.
 #include "drqn/core/files.hpp"
-#include "drqn/nav/trainer.hpp"
+#include "drqn/nav/train/trainer.hpp"
 #include "drqn/version.hpp"
 
 #include "common/cli_checks.hpp"

@@ -2,7 +2,7 @@
 // driven by the depth camera's clouds, each paired with the odometry closest to its stamp;
 // publishes the command on cmd_vel, the costmap as OccupancyGrid and Image, and a status line.
 // Topics, parameters and the launch file: ros/README.md.
-#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
 #include "drqn_ros/conversions.hpp"
 #include "drqn_ros/sync.hpp"
 

@@ -11,7 +11,7 @@ if(NOT DRQN_ROSCORE_EXE OR NOT DRQN_ROSLAUNCH_EXE)
   return()
 endif()
 add_executable(test_ros_node test_node.cpp)
-target_link_libraries(test_ros_node PRIVATE drqn_ros_conversions GTest::gtest GTest::gtest_main)
+target_link_libraries(test_ros_node PRIVATE drqn_ros_conversions drqn::nav GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_ros_node PRIVATE
   DRQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DRQN_ROS_NODE_EXE="$<TARGET_FILE:drqn_ros_node>"

@@ -6,7 +6,7 @@
 // Every wait is bounded; every process it started is ended, by pid, before it exits.
 #include "process.hpp"
 
-#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
 #include "drqn/sim/env.hpp"
 #include "drqn_ros/conversions.hpp"
 #include "drqn_ros/sync.hpp"
@@ -263,7 +263,7 @@ class NodeTest : public ::testing::Test {
     env_cfg_.scenario.family = sim::Family::Random;
     env_cfg_.scenario.level = env_cfg_.scenario.random.finalLevel();
     nav_cfg_path_ = (RosEnvironment::instance->tmp() / "navigator.yaml").string();
-    std::ofstream(nav_cfg_path_) << NavigatorConfig::fromEnv(env_cfg_).toYaml();
+    std::ofstream(nav_cfg_path_) << NavigatorConfig::fromSensing(env_cfg_, env_cfg_.reward.goal_tolerance_m).toYaml();
     // The reference reads the same file as the node.
     ref_ = std::make_unique<Navigator>(kModel, NavigatorConfig::load(nav_cfg_path_));
 

@@ -1,17 +1,10 @@
-/// @file types.cpp  Angle wrapping, seed mixing and the normal deviates of the generator.
+/// @file types.cpp  Seed mixing and the normal deviates of the generator.
 #include "drqn/sim/types.hpp"
 #include "drqn/core/math.hpp"
 
 #include <cmath>
 
 namespace drqn::sim {
-
-double wrapAngle(double angle_rad) {
-  using core::kPi;
-  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
 
 std::uint64_t mixSeed(std::uint64_t value) { return core::mixSeed(value); }
 

@@ -5,7 +5,7 @@
 // stays 3 m ahead. The same at the training resolution (80x60) for comparison; counters give
 // the stages' shares (filter, costmap, policy, milliseconds per update). Meant for one core:
 // the policy runs on one thread (rl::setThreads(1)); pin the process with taskset.
-#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
 
 #include "drqn/pointcloud/io.hpp"
 #include "drqn/rl/tensor.hpp"

@@ -1,8 +1,9 @@
 // Training the comparison methods through the same Trainer: PPO (learning, exact resume) and the
 // DRQN with stored-state + burn-in recurrent replay (exact resume, carried-state acting).
-#include "drqn/nav/trainer.hpp"
+#include "drqn/nav/train/trainer.hpp"
 
 #include "drqn/rl/serialize.hpp"
+#include "drqn/sim/env.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>

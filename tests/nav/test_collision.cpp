@@ -1,7 +1,8 @@
-#include "drqn/nav/collision.hpp"
+#include "drqn/nav/eval/collision.hpp"
 
 #include "drqn/costmap/types.hpp"
-#include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/eval/evaluate.hpp"
+#include "drqn/sim/env.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,10 @@
 // --config does first), and each comparison config differs from cpu.yaml only where its method
 // requires (docs/training.md "Baselines"). Also the PPO section's validation and the model
 // metadata that carries the costmap's 2D slice to drqn-eval.
-#include "drqn/nav/trainer.hpp"
+#include "drqn/nav/train/trainer.hpp"
 
 #include "drqn/rl/serialize.hpp"
+#include "drqn/sim/env.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>

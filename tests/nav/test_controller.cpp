@@ -1,10 +1,11 @@
 // The controller schema (docs/controller.md): presets, --set, errors naming file, line and key,
 // the metadata round trip, the key table against the docs, and the stack buildStack composes.
-#include "drqn/nav/controller.hpp"
+#include "drqn/nav/control/controller.hpp"
 
-#include "drqn/nav/dwa.hpp"
+#include "drqn/nav/control/dwa.hpp"
 #include "drqn/core/keys.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/control/policy.hpp"
+#include "drqn/sim/env.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>

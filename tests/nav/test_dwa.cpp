@@ -1,7 +1,7 @@
 // The Dynamic Window Approach on hand-built costmaps (DESIGN.md layout: row 0 is 3 m ahead,
 // column 0 is 3 m to the left, the robot's centre at the corner of rows/columns 29 and 30).
-#include "drqn/nav/dwa.hpp"
-#include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/eval/evaluate.hpp"
 #include "drqn/sim/robot.hpp"
 #include "temp_dir.hpp"
 

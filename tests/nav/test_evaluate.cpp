@@ -1,4 +1,5 @@
-#include "drqn/nav/evaluate.hpp"
+#include "drqn/nav/eval/evaluate.hpp"
+#include "drqn/sim/env.hpp"
 
 #include <gtest/gtest.h>
 

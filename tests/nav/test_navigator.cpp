@@ -1,9 +1,9 @@
 // drqn::Navigator against the closed-loop environment: the same clouds, poses and goal give the
 // same costmaps and the same actions.
-#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
 
-#include "drqn/nav/dwa.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/control/policy.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/env.hpp"
 #include "temp_dir.hpp"
@@ -124,7 +124,7 @@ Episode throughNavigator(const sim::EnvConfig& cfg, const std::string& model, st
                          const nav::ScanConfig* scan = nullptr, int* scanning_steps = nullptr,
                          const nav::WaypointConfig* planner = nullptr) {
   sim::Env env(cfg);
-  NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  NavigatorConfig nc = NavigatorConfig::fromSensing(cfg, cfg.reward.goal_tolerance_m);
   nav::ControllerConfig& ctl = nc.controller;
   ctl = nav::ModelPolicy::load(model).info().controller;
   if (waypoints == Steer::On) ctl.planner.enabled = true;
@@ -388,7 +388,7 @@ TEST(Navigator, HybridPresetGivesTheActionsOfTheEvaluationStack) {
   sim::EnvConfig cfg = randomFamily(0);
   cfg.scenario.family = sim::Family::Coffee;
   const nav::ControllerConfig hybrid = nav::ControllerConfig::load("hybrid");
-  NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  NavigatorConfig nc = NavigatorConfig::fromSensing(cfg, cfg.reward.goal_tolerance_m);
   nc.controller_from_model = false;
   nc.controller = hybrid;
   for (std::uint64_t seed : {3u, 5u}) {

@@ -2,8 +2,8 @@
 /// simulator's camera clouds, odometry and stamps) replayed with faults injected, each alone and
 /// in seeded random combinations. For every fault: nothing throws, a frame that is not used
 /// gives a stop naming the fault, and the Navigator is back to `ok` once the fault ends.
-#include "drqn/nav/navigator.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
+#include "drqn/nav/control/policy.hpp"
 #include "drqn/sim/env.hpp"
 #include "drqn/sim/scenario.hpp"
 
@@ -67,7 +67,7 @@ const Recording& recording() {
   return rec;
 }
 
-NavigatorConfig config() { return NavigatorConfig::fromEnv(recording().env); }
+NavigatorConfig config() { return NavigatorConfig::fromSensing(recording().env, recording().env.reward.goal_tolerance_m); }
 
 bool isStop(const NavResult& r) { return r.command.v == 0.0 && r.command.omega == 0.0; }
 

@@ -1,7 +1,7 @@
 // drqn::Navigator on bad and real-world input (NaN-only and empty clouds, out-of-order and
 // stale stamps, pose jumps, dropped frames, models that do not fit), its YAML configuration,
 // and a goal behind the robot.
-#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
 
 #include "drqn/costmap/costmap.hpp"
 #include "drqn/pointcloud/io.hpp"
@@ -384,7 +384,7 @@ TEST(NavigatorConfigYaml, ToYamlReadsBackExactly) {
   env.camera.mount.y_m = 0.0123;
   env.costmap.decay = true;
   env.pipeline.sor_std = 0.7;
-  NavigatorConfig c = NavigatorConfig::fromEnv(env);
+  NavigatorConfig c = NavigatorConfig::fromSensing(env, env.reward.goal_tolerance_m);
   c.max_yaw_jump_rad = 0.4;
   c.velocity_source = NavigatorConfig::VelocitySource::Command;
   c.controller_from_model = false;
@@ -427,7 +427,7 @@ TEST(NavigatorDepth, DepthImageGivesThePointcloudModulesCloud) {
   pointcloud::Cloud expected, got;
   pointcloud::depthToCloud(mm, cam, expected);
   sim::EnvConfig env;
-  const NavigatorConfig c = NavigatorConfig::fromEnv(env);
+  const NavigatorConfig c = NavigatorConfig::fromSensing(env, env.reward.goal_tolerance_m);
   cv::Mat img(60, 80, CV_16UC1, mm.data());
   depthImageToCloud(img, c, got);
   ASSERT_EQ(got.width, 80u);
@@ -471,7 +471,7 @@ BehindRun goalBehind(const nav::RecoveryConfig& recovery = {}) {
   cfg.scenario.fixed = s;
   sim::Env env(cfg);
   env.reset(0);
-  NavigatorConfig nc = NavigatorConfig::fromEnv(cfg);
+  NavigatorConfig nc = NavigatorConfig::fromSensing(cfg, cfg.reward.goal_tolerance_m);
   nc.controller_from_model = false;
   nc.controller.recovery = recovery;
   Navigator nav(kShippedModel, nc);

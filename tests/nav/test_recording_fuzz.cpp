@@ -4,8 +4,8 @@
 // insertions, deletions, truncation, duplicated lines, odd number tokens); every reader must
 // either return a well-formed result or throw its documented error type — never crash, hang,
 // or throw anything else. Each fuzzer stops after a fixed number of cases or a few seconds.
-#include "drqn/nav/recording.hpp"
-#include "drqn/nav/train_config.hpp"
+#include "drqn/nav/deploy/recording.hpp"
+#include "drqn/nav/train/train_config.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/scenario.hpp"
 

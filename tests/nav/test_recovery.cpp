@@ -1,7 +1,8 @@
 // RecoveryPolicy: the fallback drives exactly when the goal distance stalled over the window,
 // for the configured steps; both policies see every observation.
-#include "drqn/nav/dwa.hpp"
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/control/policy.hpp"
+#include "drqn/sim/env.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>

@@ -1,8 +1,8 @@
 // The start scan: its schedule (steps, direction), the wrapper's hand-over to the inner policy,
 // and the closed loop in an empty arena (the robot turns on the spot and ends facing the goal).
-#include "drqn/nav/evaluate.hpp"
-#include "drqn/nav/policy.hpp"
-#include "drqn/nav/scan.hpp"
+#include "drqn/nav/eval/evaluate.hpp"
+#include "drqn/nav/control/policy.hpp"
+#include "drqn/nav/control/scan.hpp"
 #include "drqn/sim/robot.hpp"
 
 #include <gtest/gtest.h>

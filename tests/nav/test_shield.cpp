@@ -1,8 +1,8 @@
 // ActionShield: which of the 28 actions come nearer than robot radius + margin to an OBSTACLE
 // cell of the robot-centred map within the horizon, checked against the unicycle arcs by hand.
-#include "drqn/nav/shield.hpp"
+#include "drqn/nav/control/shield.hpp"
 
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/control/policy.hpp"
 #include "drqn/sim/robot.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-#include "drqn/nav/trainer.hpp"
+#include "drqn/nav/train/trainer.hpp"
 
-#include "drqn/nav/dwa.hpp"
+#include "drqn/nav/control/dwa.hpp"
 
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"

@@ -1,11 +1,12 @@
 // WaypointPlanner against a brute-force shortest path (Bellman-Ford relaxation to a fixed
 // point with the documented cost model), and WaypointPolicy's steering and episode map.
-#include "drqn/nav/waypoint.hpp"
+#include "drqn/nav/control/waypoint.hpp"
 
-#include "drqn/nav/policy.hpp"
+#include "drqn/nav/control/policy.hpp"
 
 #include "drqn/costmap/costmap.hpp"
 #include "drqn/costmap/types.hpp"
+#include "drqn/sim/env.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>

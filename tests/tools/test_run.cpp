@@ -2,8 +2,8 @@
 // Navigator reproduces the recorded actions; bad recordings and arguments are clear errors.
 #include "run.hpp"
 
-#include "drqn/nav/policy.hpp"
-#include "drqn/nav/recording.hpp"
+#include "drqn/nav/control/policy.hpp"
+#include "drqn/nav/deploy/recording.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "temp_dir.hpp"
 

@@ -1,7 +1,7 @@
 // Drives a simulated robot to its goal with drqn::Navigator, exactly as on a real robot: the
 // camera's cloud and the odometry go in, a velocity command comes out.
 // Usage: navigate MODEL.bin   (exit 0 when the goal is reached)
-#include <drqn/nav/navigator.hpp>
+#include <drqn/nav/deploy/navigator.hpp>
 #include <drqn/sim/env.hpp>
 
 #include <cstdio>
@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     sim.scenario.level = sim.scenario.random.finalLevel();       // random obstacles, 3D ones included
     drqn::sim::Env robot(sim);
     robot.reset(3);                                              // scenario seed 3
-    drqn::Navigator nav(argv[1], drqn::NavigatorConfig::fromEnv(sim));
+    drqn::Navigator nav(argv[1], drqn::NavigatorConfig::fromSensing(sim, sim.reward.goal_tolerance_m));
     const drqn::Goal goal{robot.scenario().goal_x_m, robot.scenario().goal_y_m};
     for (;;) {
       const auto pose = robot.pose();

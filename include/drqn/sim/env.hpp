@@ -4,6 +4,7 @@
 #pragma once
 
 #include "drqn/costmap/costmap.hpp"
+#include "drqn/perception/perception.hpp"
 #include "drqn/pointcloud/camera.hpp"
 #include "drqn/pointcloud/pipeline.hpp"
 #include "drqn/sim/camera.hpp"
@@ -53,33 +54,14 @@ struct ScenarioSource {
   std::optional<Scenario> fixed;
 };
 
-/// The simulated robot's camera: pointcloud::DepthCamera's 80 x 60 Kinect v1-like view (57 x 43
-/// degrees, 0.8-4.0 m) 0.60 m above the floor, pitched 5 degrees down (docs/design.md,
-/// "Sensing": the shelf slabs and table tops a 15-degree pitch never sees from near).
-inline pointcloud::DepthCamera defaultCamera() {
-  pointcloud::DepthCamera c;
-  c.mount.pitch_rad = 5.0 * 3.14159265358979323846 / 180.0;
-  return c;
-}
-/// The simulated robot's filter pipeline: the paper's, with the outlier filter's radius rescue
-/// keeping voxels that 2 voxels within 0.075 m support (thin rows: a table top's edge).
-inline pointcloud::PipelineConfig defaultPipeline() {
-  pointcloud::PipelineConfig p;
-  p.rescue_neighbors = 2;
-  return p;
-}
-
-/// Everything an environment needs. Defaults are docs/design.md's; a YAML map's `camera` and
-/// `pipeline` keys change these defaults key by key.
-struct EnvConfig {
-  RobotConfig robot;
-  pointcloud::DepthCamera camera = defaultCamera();  ///< 80 x 60, 57 x 43 degrees, 0.8-4.0 m, 0.60 m / 5 degrees
+/// Everything an environment needs: the robot's sensing (perception::SensingConfig: robot,
+/// camera, pipeline, costmap, frame_stack; the pipeline's threads must be 1 here, for
+/// determinism: parallelism is per env) and the simulator's own keys. Defaults are
+/// docs/design.md's; a YAML map's `camera` and `pipeline` keys change these defaults key by key.
+struct EnvConfig : perception::SensingConfig {
   NoiseConfig noise;
-  pointcloud::PipelineConfig pipeline = defaultPipeline();  ///< threads must be 1 (determinism; parallelism is per env)
-  costmap::CostmapConfig costmap;
   RewardConfig reward;
   int max_steps = 200;          ///< truncation
-  int frame_stack = 3;          ///< costmaps per observation
   int collision_substeps = 4;   ///< collision tests along each control period's arc
   ScenarioSource scenario;
 
@@ -92,70 +74,12 @@ struct EnvConfig {
   static EnvConfig fromYaml(const YAML::Node& node, const std::string& base_dir = ".");
 };
 
-/// The observation of one step, a plain struct.
-struct Observation {
-  /// frame_stack x rows x cols uint8 costmap images (DESIGN.md encoding), frame-major,
-  /// oldest first, each row-major.
-  std::vector<std::uint8_t> maps;
-  /// [goal distance (m), goal bearing (rad, atan2 in the robot frame, left positive),
-  ///  linear velocity (m/s), angular velocity (rad/s)].
-  std::array<float, 4> state{};
-};
-
-/// The state part of an observation: [goal distance, goal bearing in the robot frame, v, ω]
-/// for a robot at `pose` with a goal at (goal_x_m, goal_y_m) and velocity `velocity`.
-std::array<float, 4> observationState(const Pose2D& pose, double goal_x_m, double goal_y_m,
-                                      const Velocity& velocity);
-
-/// Wall time of the stages of Perception::update, milliseconds.
-struct PerceptionTiming {
-  double filter_ms = 0.0;   ///< camera -> robot frame and the filter pipeline
-  double costmap_ms = 0.0;  ///< costmap update and the history push
-};
-
-/// The sensing chain of one robot, shared by Env (a simulated camera) and drqn::Navigator (a
-/// real one): a cloud in the camera's optical frame -> robot frame (the camera mount) -> the
-/// filter pipeline -> the rolling costmap at the odometry pose -> the last frame_stack costmap
-/// images; and the observation built from them. Not thread-safe; movable.
-class Perception {
- public:
-  /// Throws (pointcloud or costmap Error) for an invalid camera, pipeline or costmap, Error
-  /// for frame_stack < 1.
-  Perception(const pointcloud::DepthCamera& camera, const pointcloud::PipelineConfig& pipeline,
-             const costmap::CostmapConfig& costmap, int frame_stack);
-
-  /// Forgets the costmap memory and the image history.
-  void reset();
-  /// Forgets the image history only: the next update() fills every slot with its image.
-  void restartHistory();
-  /// One reading: `cloud_camera` in the optical frame (NaN points allowed, empty valid), taken
-  /// at odometry pose `pose` and time `stamp_s` (non-decreasing). Throws costmap::Error, with
-  /// the costmap and history unchanged, on a non-finite pose or stamp or a decreasing stamp.
-  void update(const pointcloud::Cloud& cloud_camera, const Pose2D& pose, double stamp_s);
-  /// True once update() has run since construction, reset() or restartHistory().
-  bool hasFrames() const { return frame_head_ >= 0; }
-  /// The history (oldest first, missing older frames repeat the first one) and the state of
-  /// observationState(); maps are empty before the first update().
-  Observation observation(const Pose2D& pose, double goal_x_m, double goal_y_m,
-                          const Velocity& velocity) const;
-
-  const pointcloud::DepthCamera& camera() const { return camera_; }
-  int frameStack() const { return static_cast<int>(frames_.size()); }
-  const costmap::LocalCostmap& costmap() const { return costmap_; }
-  /// The last reading in the robot frame (organized like the input) and after the filters.
-  const pointcloud::Cloud& robotCloud() const { return cloud_robot_; }
-  const pointcloud::Cloud& filteredCloud() const { return filtered_; }
-  const PerceptionTiming& lastTiming() const { return timing_; }
-
- private:
-  pointcloud::DepthCamera camera_;
-  pointcloud::Pipeline pipeline_;
-  costmap::LocalCostmap costmap_;
-  std::vector<std::vector<std::uint8_t>> frames_;  // ring of the last frame_stack images
-  int frame_head_ = -1;
-  pointcloud::Cloud cloud_robot_, filtered_;
-  PerceptionTiming timing_;
-};
+using perception::defaultCamera;
+using perception::defaultPipeline;
+using perception::Observation;
+using perception::observationState;
+using perception::Perception;
+using perception::PerceptionTiming;
 
 /// The reward terms of one step, separately.
 struct RewardTerms {

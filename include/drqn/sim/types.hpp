@@ -1,8 +1,10 @@
 /// @file types.hpp  Basic types of the sim module: error type, planar pose, seeded RNG.
 #pragma once
 
+#include "drqn/core/math.hpp"
 #include "drqn/core/pose.hpp"
 #include "drqn/core/rng.hpp"
+#include "drqn/perception/error.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -12,17 +14,14 @@
 namespace drqn::sim {
 
 /// Thrown for bad input or bad configuration; the message names the offending file, field
-/// and value.
-class Error : public std::runtime_error {
- public:
-  explicit Error(const std::string& what) : std::runtime_error(what) {}
-};
+/// and value (the perception module's error: the sensing chain throws it too).
+using Error = perception::Error;
 
 /// Planar pose of the robot in the world frame (core::Pose2D).
 using Pose2D = core::Pose2D;
 
 /// Wraps an angle to [-pi, pi).
-double wrapAngle(double angle_rad);
+using core::wrapAngle;
 
 /// SplitMix64 finaliser: a bijective 64-bit mixing function, used to derive independent
 /// seeds (for example one per environment and episode) from a base seed.

@@ -3,6 +3,7 @@
 /// and an analytic ray caster.
 #pragma once
 
+#include "drqn/perception/robot.hpp"
 #include "drqn/sim/types.hpp"
 
 #include <Eigen/Core>
@@ -38,10 +39,7 @@ struct Primitive {
 
 /// Geometry of the robot body for collision and clearance: an upright cylinder standing on
 /// the ground.
-struct RobotBody {
-  double radius_m = 0.25;
-  double height_m = 1.35;
-};
+using perception::RobotBody;
 
 /// Result of an analytic ray cast. The ray is o + t*d with d not necessarily unit length, so
 /// t is in units of |d| (with d = optical direction scaled to z = 1, t is the z-depth).

@@ -3,7 +3,7 @@
 /// lets one cloud per control period through. Pure logic: no roscore, no node handle.
 #pragma once
 
-#include "drqn/nav/navigator.hpp"
+#include "drqn/nav/deploy/navigator.hpp"
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>

@@ -1,0 +1,137 @@
+/// @file trainer.hpp  The training loop of drqn-train: N environments stepped on worker
+/// threads with ε-greedy actions of the online network, whole episodes stored in the
+/// agent's sequence replay, gradient updates at a fixed replay ratio, the curriculum over the
+/// random family's levels, held-out evaluations, checkpoints that resume exactly. With
+/// algorithm: ppo the same loop samples actions from the policy, collects ppo.rollout_steps
+/// steps of every environment and runs a PPO update on them.
+#pragma once
+
+#include "drqn/nav/eval/evaluate.hpp"
+#include "drqn/nav/train/train_config.hpp"
+
+#include "drqn/rl/curriculum.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace drqn::nav {
+
+/// The scenario family of a training episode: a uniform draw from its seed against
+/// train.office_share and train.coffee_share (Office below the first, Coffee below their sum,
+/// Random above). Deterministic in the seed.
+sim::Family trainingFamily(std::uint64_t episode_seed, double office_share, double coffee_share);
+
+/// One finished training episode (a row of log.csv).
+struct EpisodeLog {
+  std::int64_t env_steps = 0;  ///< environment steps when it ended
+  std::int64_t episode = 0;
+  int level = 0;
+  double episode_return = 0.0;  ///< unscaled reward
+  bool success = false, collision = false, timeout = false;
+  int length = 0;
+  double epsilon = 0.0;     ///< exploration rate (DQN); NaN for PPO, which samples its policy
+  /// Over the updates since the previous logged episode (NaN: none). DQN: TD loss and mean
+  /// Q(s, a); PPO: the clipped objective (policy + value_coef·value − entropy_coef·entropy
+  /// terms) and the mean critic value V(s) of the rollout.
+  double mean_loss = 0.0;
+  double mean_q = 0.0;
+  double wall_s = 0.0;
+};
+
+/// One held-out evaluation (a row of eval.csv).
+struct EvalLog {
+  std::int64_t env_steps = 0;
+  std::int64_t updates = 0;
+  int level = 0;  ///< training level at the time
+  Metrics metrics;
+  double wall_s = 0.0;
+};
+
+/// What the trainer reports while it runs (progress bar, logs).
+struct Progress {
+  std::int64_t env_steps = 0, total_env_steps = 0, episodes = 0, updates = 0;
+  int level = 0;
+  double recent_success = 0.0;  ///< over the curriculum window at this level
+  double epsilon = 0.0, loss = 0.0, steps_per_s = 0.0, wall_s = 0.0;
+  double best_eval_success = -1.0;
+};
+
+class Trainer {
+ public:
+  /// Prepares `out_dir`: a fresh run refuses a directory that already holds a run
+  /// (checkpoint.bin or log.csv) unless `resume`; resume restores the last checkpoint
+  /// (checkpoint.bin, trainer_state.yaml and, for PPO and stored-state runs, slots.bin with
+  /// the partial rollouts and the carried LSTM states). Throws Error on a bad directory or a
+  /// checkpoint of another configuration or algorithm.
+  Trainer(const TrainConfig& config, const std::string& out_dir, bool resume);
+  ~Trainer();
+
+  /// Runs until total_env_steps, max_wall_s or `stop` (checked every vector step; a
+  /// checkpoint is written before returning in every case). `report` is called about
+  /// every `report_every_s` seconds and at the end.
+  void run(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
+           double report_every_s = 0.5);
+
+  const std::vector<EpisodeLog>& episodes() const { return episodes_; }
+  const std::vector<EvalLog>& evaluations() const { return evals_; }
+  /// The DQN agent; throws Error for a PPO run.
+  const rl::DqnAgent& agent() const;
+  /// The network that acts: the DQN agent's online network or the PPO policy.
+  const rl::Network<float>& network() const;
+  /// Writes network() as a model file with the metadata drqn-eval reads (agent, counters,
+  /// stored_state, the costmap's 2D slice), as model.bin is written.
+  void saveModel(const std::string& path) const;
+  Progress progress() const;
+
+ private:
+  struct EnvSlot;
+  double epsilon() const;  ///< the linear exploration schedule at the current step count
+  void startEpisode(EnvSlot& slot, int level);
+  void stepSlots(std::size_t begin, std::size_t end, std::size_t stride);
+  void finishEpisode(EnvSlot& slot);
+  void ppoUpdate();
+  void evaluate();
+  void writeCheckpoint();
+  void restoreCheckpoint();
+  void initFromModel(const std::string& path);
+  void writeSlotState(const std::string& path) const;
+  void readSlotState(const std::string& path);
+  void appendLogs();
+  void writeCurve() const;
+  std::int64_t updates() const;
+  WaypointConfig waypointConfig() const;  ///< config_.waypoints with the robot's control period
+  /// The share of steps the teacher drives now (train.teacher_steps).
+  double teacherShare() const;
+  /// The teacher's action for the slot's observation, recorded with the step; -1 without one.
+  int teacherLabel(EnvSlot& slot);
+
+  TrainConfig config_;
+  std::string out_dir_;
+  std::unique_ptr<rl::DqnAgent> agent_;
+  std::unique_ptr<rl::PpoAgent> ppo_;
+  std::optional<ActionShield> shield_;  ///< config_.shield, when enabled
+  std::vector<std::unique_ptr<EnvSlot>> slots_;
+  std::int64_t env_steps_ = 0;
+  double update_debt_ = 0.0;
+  /// The random family's level of new episodes; with curriculum.enabled it records the
+  /// random-family episodes that finished at its level.
+  std::optional<rl::Curriculum> curriculum_;
+  std::vector<EpisodeLog> episodes_;
+  std::vector<EvalLog> evals_;
+  std::size_t episodes_logged_ = 0, evals_logged_ = 0;
+  double best_eval_ = -std::numeric_limits<double>::infinity();  ///< the first evaluation always saves model.bin
+  double loss_sum_ = 0.0, q_sum_ = 0.0;
+  int loss_count_ = 0;
+  double last_loss_ = 0.0;
+  double wall_offset_s_ = 0.0;  ///< wall time of earlier runs of this directory
+  double start_wall_ = 0.0;
+  std::int64_t next_eval_ = 0, next_checkpoint_ = 0;
+};
+
+}  // namespace drqn::nav

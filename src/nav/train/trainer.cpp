@@ -1,0 +1,359 @@
+/// @file trainer.cpp  The training loop: environments stepped together, episodes into the
+/// replay, updates, the curriculum.
+#include "drqn/nav/train/trainer.hpp"
+
+#include "trainer_detail.hpp"
+
+#include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/eval/plot.hpp"
+#include "drqn/rl/serialize.hpp"
+#include "drqn/sim/vector_env.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace drqn::nav {
+namespace fs = std::filesystem;
+using namespace detail;  // the shared file helpers (trainer_detail.hpp)
+
+sim::Family trainingFamily(std::uint64_t episode_seed, double office_share, double coffee_share) {
+  const double u = static_cast<double>(sim::mixSeed(episode_seed ^ 0x46414D494C59ull) >> 11) * 0x1.0p-53;
+  if (u < office_share) return sim::Family::Office;
+  if (u < office_share + coffee_share) return sim::Family::Coffee;
+  return sim::Family::Random;
+}
+
+Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool resume)
+    : config_(config), out_dir_(out_dir) {
+  config_.validate();
+  std::error_code ec;
+  const fs::path dir(out_dir_);
+  const bool has_run = fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "log.csv");
+  if (resume && !fs::exists(dir / "checkpoint.bin")) {
+    throw Error(out_dir_ + ": nothing to resume (no checkpoint.bin)");
+  }
+  if (!resume && has_run) {
+    throw Error(out_dir_ + ": holds a training run already; use --resume or another --out");
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(out_dir_ + ": cannot create the directory (" + ec.message() + ")");
+
+  if (config_.isPpo()) {
+    ppo_ = std::make_unique<rl::PpoAgent>(config_.ppoAgent());
+  } else {
+    agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
+    if (config_.shield.enabled) shield_.emplace(config_.shield, config_.env.costmap, config_.env.robot.body.radius_m);
+  }
+  {
+    const auto& cu = config_.curriculum;
+    rl::CurriculumConfig levels;
+    levels.window = cu.window;
+    levels.threshold = cu.threshold;
+    levels.start_level = cu.enabled ? cu.start_level : config_.env.scenario.level;
+    const int n = std::max(config_.env.scenario.random.finalLevel(), levels.start_level) + 1;
+    for (int i = 0; i < n; ++i) levels.levels.push_back({"level" + std::to_string(i), {}});
+    curriculum_.emplace(levels);
+  }
+  const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
+  for (int i = 0; i < config_.train.num_envs; ++i) {
+    slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, config_.seed));
+    if (config_.waypoints.enabled) {
+      slots_.back()->steering.emplace(waypointConfig(), config_.env.costmap);
+      slots_.back()->steering->setTracker(config_.tracker);
+    }
+    if (config_.train.teacher != "none")
+      slots_.back()->teacher = buildStack(std::make_unique<GreedyGoalPolicy>(),
+                                          ControllerConfig::load(config_.train.teacher), config_.env, DwaConfig{});
+  }
+  next_eval_ = config_.train.eval_every;
+  next_checkpoint_ = config_.train.checkpoint_every;
+  if (resume) {
+    restoreCheckpoint();
+  } else {
+    if (!config_.train.init_model.empty()) initFromModel(config_.train.init_model);
+    std::ofstream(dir / "config.yaml") << "# Resolved configuration of this run (drqn-train).\n"
+                                        << YAML::Dump(config_.toYaml()) << "\n";
+    for (auto& s : slots_) startEpisode(*s, curriculum_->level());
+  }
+}
+
+Trainer::~Trainer() = default;
+
+void Trainer::initFromModel(const std::string& path) {
+  const std::string key = "train.init_model: " + path;
+  ModelPolicy model = [&] {
+    try {
+      return ModelPolicy::load(path);
+    } catch (const std::exception& e) {
+      throw Error(key + ": " + e.what());
+    }
+  }();
+  const ModelInfo& info = model.info();
+  if (info.agent != "dqn" || info.stored_state != config_.agent.stored_state) {
+    throw Error(key + ": a " + info.agent + (info.stored_state ? " (stored-state)" : "") +
+                " model; this run trains a " + (config_.agent.stored_state ? "stored-state " : "") + "dqn");
+  }
+  try {
+    model.checkCompatible(config_.env);
+  } catch (const std::exception& e) {
+    throw Error(key + ": " + e.what());
+  }
+  if (!config_.train.init_model_refilter &&
+      (info.sor_k != config_.env.pipeline.sor_k || info.sor_std != config_.env.pipeline.sor_std ||
+       info.rescue_neighbors != config_.env.pipeline.rescue_neighbors)) {
+    std::ostringstream os;
+    os << key << ": trained with the outlier filter at k = " << info.sor_k << ", sigma " << info.sor_std
+       << ", rescue " << info.rescue_neighbors << "; this run's env.pipeline has k = " << config_.env.pipeline.sor_k
+       << ", sigma " << config_.env.pipeline.sor_std << ", rescue " << config_.env.pipeline.rescue_neighbors
+       << " (train.init_model_refilter: true fine-tunes onto it)";
+    throw Error(os.str());
+  }
+  try {
+    agent_->initParameters(model.qPolicy().network());
+  } catch (const std::exception&) {
+    throw Error(key + ": its architecture is not the configuration's (network, architecture)");
+  }
+}
+
+const rl::DqnAgent& Trainer::agent() const {
+  if (!agent_) throw Error("Trainer::agent: a PPO run has no DQN agent (use network())");
+  return *agent_;
+}
+
+const rl::Network<float>& Trainer::network() const { return agent_ ? agent_->online() : ppo_->network(); }
+
+std::int64_t Trainer::updates() const { return agent_ ? agent_->updates() : ppo_->updates(); }
+
+void Trainer::saveModel(const std::string& path) const {
+  std::ostringstream meta;
+  meta << "agent=" << (ppo_ ? "ppo" : "dqn") << "\nupdates=" << updates() << "\nenv_steps=" << env_steps_
+       << "\nstored_state=" << (!ppo_ && config_.agent.stored_state ? 1 : 0) << "\n"
+       << (config_.train.init_model.empty() ? "" : "init_model=" + config_.train.init_model + "\n")
+       << sensingMetadata(config_.env.costmap, config_.env.pipeline) << shieldMetadata(config_.shield)
+       << waypointMetadata(config_.waypoints) << trackerMetadata(config_.tracker);
+  rl::saveModel(network(), path, meta.str());
+}
+
+double Trainer::epsilon() const {
+  if (ppo_) return std::numeric_limits<double>::quiet_NaN();  // PPO explores by sampling its policy
+  const auto& a = config_.agent;
+  const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(a.epsilon_decay_steps));
+  return a.epsilon_start + (a.epsilon_end - a.epsilon_start) * f;
+}
+
+double Trainer::teacherShare() const {
+  const std::int64_t n = config_.train.teacher_steps;
+  return n > 0 ? std::max(0.0, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(n)) : 0.0;
+}
+
+int Trainer::teacherLabel(EnvSlot& s) {
+  if (!s.teacher) return -1;
+  s.teacher->sense(s.env.costmap());
+  const int a = s.teacher->act(s.obs);
+  s.teachers.push_back(a);
+  return a;
+}
+
+WaypointConfig Trainer::waypointConfig() const {
+  WaypointConfig c = config_.waypoints;
+  c.period_s = config_.env.robot.period_s;
+  return c;
+}
+
+void Trainer::startEpisode(EnvSlot& s, int level) {
+  s.level = level;
+  s.env.setLevel(level);
+  const std::uint64_t seed = sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode);
+  const sim::Family f = config_.mixesFamilies(level)
+                            ? trainingFamily(seed, config_.train.office_share, config_.train.coffee_share)
+                            : sim::Family::Random;
+  s.mixed = f != sim::Family::Random;
+  if (s.mixed) {
+    s.obs = s.env.reset(sim::generate(f, seed, 0, config_.env.scenario.random), seed);
+  } else {
+    s.obs = s.env.reset(seed);
+  }
+  if (s.steering) {
+    s.steering->reset();
+    s.steering->steer(s.obs);
+  }
+  if (s.teacher) s.teacher->reset();
+  s.maps.clear(), s.states.clear(), s.actions.clear(), s.teachers.clear(), s.rewards.clear();
+  s.ret = 0.0;
+  const auto& net = config_.networkConfig();
+  s.pushFrame(s.obs, net.map_height, net.map_width);
+  s.selector.reset(newestFrame(s.obs, net.map_height, net.map_width));
+}
+
+void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) {
+  const auto& net = config_.networkConfig();
+  const rl::Network<float>& model = network();
+  const double eps = ppo_ ? 0.0 : epsilon();
+  const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
+  for (std::size_t i = begin; i < end; i += stride) {
+    EnvSlot& s = *slots_[i];
+    int action = 0;
+    if (ppo_) {
+      // Sample the policy; record the input, log π(a) (log-softmax in float, as ppoLoss) and V(s).
+      const rl::Matrix<float>& logits = s.selector.evaluate(model);
+      const float value = s.selector.value();
+      const Eigen::Index A = logits.rows();
+      const float mx = logits.col(0).maxCoeff();
+      float z = 0.0f;
+      for (Eigen::Index a = 0; a < A; ++a) z += std::exp(logits(a, 0) - mx);
+      const double u = s.rng.uniform();
+      double acc = 0.0;
+      action = static_cast<int>(A) - 1;
+      for (Eigen::Index a = 0; a < A; ++a) {
+        acc += static_cast<double>(std::exp(logits(a, 0) - mx) / z);
+        if (u < acc) {
+          action = static_cast<int>(a);
+          break;
+        }
+      }
+      const float logp = logits(action, 0) - mx - std::log(z);
+      const rl::FrameHistory& h = s.selector.history();
+      for (int j = 0; j < h.frames(); ++j) s.seg_maps.insert(s.seg_maps.end(), h.map(j), h.map(j) + hw);
+      const float* st = h.state(h.frames() - 1);
+      s.seg_states.insert(s.seg_states.end(), st, st + net.state_dim);
+      s.seg_steps.push_back({action, logp, value, 0.0f, false, false, 0.0f});
+    } else {
+      const int label = teacherLabel(s);
+      const bool explore = s.rng.uniform() < eps;
+      const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
+      action = explore ? random_action : s.selector.greedy(model);
+      // DAgger: the teacher drives a share of the steps that falls to 0 over train.teacher_steps.
+      if (label >= 0 && config_.train.teacher_steps > 0 && s.rng.uniform() < teacherShare()) action = label;
+      // The passage tracker takes the narrow stretches (the network still evaluates every step,
+      // so its recurrent state stays whole); exploring steps stay random.
+      if (!explore && s.steering && s.steering->trackerAction() >= 0) action = s.steering->trackerAction();
+      if (shield_) {
+        // Through the shield: a vetoed choice becomes the best safe action (explore: a
+        // random safe one, drawn from the same uniform variate).
+        const std::uint32_t unsafe = shield_->unsafe(newestFrame(s.obs, net.map_height, net.map_width).map);
+        if (unsafe & (1u << action)) {
+          if (explore) {
+            int safe[sim::kNumActions], count = 0;
+            for (int a = 0; a < sim::kNumActions; ++a)
+              if (!(unsafe & (1u << a))) safe[count++] = a;
+            action = count ? safe[random_action % count] : action;
+          } else {
+            action = ActionShield::best(s.selector.output().data(), unsafe);
+          }
+        }
+      }
+    }
+    sim::StepResult r = s.env.step(action);
+    if (s.steering) s.steering->steer(r.observation);
+    s.actions.push_back(action);
+    s.rewards.push_back(static_cast<float>(r.reward));
+    s.ret += r.reward;
+    s.pushFrame(r.observation, net.map_height, net.map_width);
+    if (ppo_) {
+      rl::PpoAgent::Step& st = s.seg_steps.back();
+      st.reward = static_cast<float>(r.reward * config_.train.reward_scale);
+      if (r.terminated) st.terminal = st.episode_end = true;
+      if (r.truncated && !r.terminated) {  // timeout: bootstrap from the final observation
+        s.selector.push(newestFrame(r.observation, net.map_height, net.map_width), model);
+        s.selector.evaluate(model);
+        st.episode_end = true;
+        st.bootstrap = s.selector.value();
+      }
+    }
+    if (r.terminated || r.truncated) {
+      s.finished = true;
+      s.success = r.info.success;
+      s.collision = r.info.collision;
+      s.timeout = !r.info.success && !r.info.collision;
+      s.done_maps.swap(s.maps), s.done_states.swap(s.states);
+      s.done_actions.swap(s.actions), s.done_rewards.swap(s.rewards);
+      s.done_teachers.swap(s.teachers);
+      s.done_ret = s.ret;
+      s.done_level = s.level;
+      s.done_mixed = s.mixed;
+      ++s.episode;
+      startEpisode(s, curriculum_->level());
+    } else {
+      s.obs = std::move(r.observation);
+      s.selector.push(newestFrame(s.obs, net.map_height, net.map_width), model);
+    }
+  }
+}
+
+void Trainer::finishEpisode(EnvSlot& s) {
+  const auto& net = config_.networkConfig();
+  const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
+  const std::size_t steps = s.done_actions.size();
+  if (agent_) {  // DQN: the whole episode into the sequence replay (PPO recorded it step by step)
+    agent_->beginEpisode(s.frame(0, hw));
+    for (std::size_t t = 0; t < steps; ++t) {
+      const bool last = t + 1 == steps;
+      agent_->observe(s.done_actions[t], static_cast<float>(s.done_rewards[t] * config_.train.reward_scale),
+                      last && !s.timeout, s.frame(t + 1, hw), s.teacher ? s.done_teachers[t] : -1);
+    }
+  }
+  EpisodeLog log;
+  log.env_steps = env_steps_;
+  log.episode = static_cast<std::int64_t>(episodes_.size());
+  log.level = s.done_level;
+  log.episode_return = s.done_ret;
+  log.success = s.success, log.collision = s.collision, log.timeout = s.timeout;
+  log.length = static_cast<int>(steps);
+  log.epsilon = epsilon();
+  log.mean_loss = loss_count_ ? loss_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
+  log.mean_q = loss_count_ ? q_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
+  loss_sum_ = q_sum_ = 0.0;
+  loss_count_ = 0;
+  log.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
+  episodes_.push_back(log);
+  s.finished = false;
+
+  // The curriculum counts the random-family episodes of its level below the final one.
+  if (config_.curriculum.enabled && s.done_level == curriculum_->level() && !s.done_mixed &&
+      curriculum_->level() < config_.env.scenario.random.finalLevel()) {
+    curriculum_->record(s.success);
+  }
+}
+
+void Trainer::ppoUpdate() {
+  const auto& net = config_.networkConfig();
+  const std::size_t per_step = static_cast<std::size_t>(net.historyFrames()) * net.map_height * net.map_width;
+  double value_sum = 0.0;
+  std::size_t count = 0;
+  for (auto& slot : slots_) {
+    EnvSlot& s = *slot;
+    if (s.seg_steps.empty()) continue;
+    rl::PpoAgent::Step& last = s.seg_steps.back();
+    if (!last.episode_end) {  // the rollout ends inside an episode: bootstrap from V(now)
+      s.selector.evaluate(ppo_->network());
+      last.episode_end = true;
+      last.bootstrap = s.selector.value();
+    }
+    for (std::size_t t = 0; t < s.seg_steps.size(); ++t) {
+      ppo_->record(s.seg_maps.data() + t * per_step, s.seg_states.data() + t * static_cast<std::size_t>(net.state_dim),
+                   s.seg_steps[t]);
+      value_sum += s.seg_steps[t].value;
+      ++count;
+    }
+    s.seg_maps.clear(), s.seg_states.clear(), s.seg_steps.clear();
+  }
+  rl::setThreads(config_.train.threads);
+  const rl::PpoStats st = ppo_->update();
+  const auto& p = config_.ppo.agent;
+  const double loss = st.policy_loss + p.value_coef * st.value_loss - p.entropy_coef * st.entropy;
+  loss_sum_ += loss;
+  q_sum_ += count ? value_sum / static_cast<double>(count) : 0.0;
+  ++loss_count_;
+  last_loss_ = loss;
+}
+
+
+}  // namespace drqn::nav
