@@ -30,15 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace drqn;
 
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  core::writeAtomically(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp);
-    f << text;
-    f.flush();
-    if (!f) throw nav::Error(path + ": cannot write");
-  });
-}
-
 // The distance from the episode's last pose to its goal, metres, 3 decimals.
 std::string goalDistance(const nav::EpisodeResult& r) {
   if (r.trajectory.empty()) return "";
@@ -452,8 +443,8 @@ int main(int argc, char** argv) {
                    "strongest state under the robot):\n";
       for (const auto& l : perception_lines) std::cout << l;
     }
-    if (!failures_path.empty()) writeFileAtomically(failures_path, failures_csv);
-    if (!json_path.empty()) writeFileAtomically(json_path, nav::metricsJson(all));
+    if (!failures_path.empty()) core::writeFileAtomically<nav::Error>(failures_path, failures_csv);
+    if (!json_path.empty()) core::writeFileAtomically<nav::Error>(json_path, nav::metricsJson(all));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "drqn-eval: %s\n", e.what());
     return 1;

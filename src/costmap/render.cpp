@@ -1,17 +1,14 @@
 #include "drqn/costmap/render.hpp"
 
+#include "drqn/core/files.hpp"
 #include "drqn/costmap/costmap.hpp"
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
+#include <string_view>
 #include <vector>
 
 namespace drqn::costmap {
@@ -144,23 +141,10 @@ void writePng(const std::string& path, const cv::Mat& image) {
     throw Error("write png: cannot encode '" + path + "': " + e.what());
   }
   if (!ok) throw Error("write png: cannot encode '" + path + "'");
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(counter.fetch_add(1));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error("write png: cannot open '" + path + "' for writing");
-    f.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-    f.close();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw Error("write png: cannot write '" + path + "'");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error("write png: cannot rename the temporary file to '" + path + "'");
+  try {
+    core::writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const core::FileError& e) {
+    throw Error(std::string("write png: ") + e.what());
   }
 }
 

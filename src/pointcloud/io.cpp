@@ -1,5 +1,7 @@
 #include "drqn/pointcloud/io.hpp"
 
+#include "drqn/core/files.hpp"
+
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
@@ -8,7 +10,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -196,33 +197,27 @@ void savePcd(const std::string& path, const Cloud& cloud, bool compressed) {
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw Error(path + ": directory " + dir.string() + " does not exist");
-  std::random_device rd;
-  const fs::path tmp = dir / (target.filename().string() + ".tmp" + std::to_string(rd()));
-  pcl::PCDWriter writer;
-  int rc = -1;
   try {
-    if (cloud.empty()) {
-      // PCL refuses to write an empty cloud; its header with DATA binary is a valid empty PCD.
-      Cloud empty;
-      std::ofstream f(tmp, std::ios::binary);
-      f << pcl::PCDWriter::generateHeader(empty, 0) << "DATA binary\n";
-      rc = f.good() ? 0 : -1;
-    } else {
-      rc = compressed ? writer.writeBinaryCompressed(tmp.string(), cloud)
-                      : writer.writeBinary(tmp.string(), cloud);
-    }
-  } catch (const std::exception& e) {
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot write PCD (" + e.what() + ")");
-  }
-  if (rc < 0) {
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot write PCD");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot move the written file into place (" + ec.message() + ")");
+    core::writeAtomically(path, [&](const std::string& tmp) {
+      pcl::PCDWriter writer;
+      int rc = -1;
+      try {
+        if (cloud.empty()) {
+          // PCL refuses to write an empty cloud; its header with DATA binary is a valid empty PCD.
+          Cloud empty;
+          std::ofstream f(tmp, std::ios::binary);
+          f << pcl::PCDWriter::generateHeader(empty, 0) << "DATA binary\n";
+          rc = f.good() ? 0 : -1;
+        } else {
+          rc = compressed ? writer.writeBinaryCompressed(tmp, cloud) : writer.writeBinary(tmp, cloud);
+        }
+      } catch (const std::exception& e) {
+        throw Error(path + ": cannot write PCD (" + e.what() + ")");
+      }
+      if (rc < 0) throw Error(path + ": cannot write PCD");
+    });
+  } catch (const core::FileError& e) {
+    throw Error(path + ": " + e.what());
   }
 }
 

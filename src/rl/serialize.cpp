@@ -1,12 +1,15 @@
 /// @file Model / checkpoint container: writing, reading, verification.
 #include "drqn/rl/serialize.hpp"
 
+#include "drqn/core/files.hpp"
+
 #include <array>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 
 namespace drqn::rl {
 
@@ -132,23 +135,10 @@ void writeContainer(const std::string& path, const Container& c) {
   Writer tail;
   tail.put<std::uint32_t>(crc32(w.b.data(), w.b.size()));
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw FormatError("cannot write '" + tmp + "'");
-    f.write(reinterpret_cast<const char*>(h.b.data()), static_cast<std::streamsize>(h.b.size()));
-    f.write(reinterpret_cast<const char*>(w.b.data()), static_cast<std::streamsize>(w.b.size()));
-    f.write(reinterpret_cast<const char*>(tail.b.data()), static_cast<std::streamsize>(tail.b.size()));
-    f.flush();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw FormatError("error while writing '" + tmp + "'");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw FormatError("cannot rename '" + tmp + "' to '" + path + "'");
-  }
+  auto view = [](const Writer& part) {
+    return std::string_view(reinterpret_cast<const char*>(part.b.data()), part.b.size());
+  };
+  core::writeFileAtomically<FormatError>(path, {view(h), view(w), view(tail)});
 }
 
 Container readContainer(const std::string& path, FileKind expected) {

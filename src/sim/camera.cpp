@@ -3,7 +3,7 @@
 #include "drqn/sim/camera.hpp"
 
 #include "geometry_detail.hpp"
-#include "io_detail.hpp"
+#include "drqn/core/files.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -295,7 +295,7 @@ void writeDepthPng(const std::string& path, const std::vector<std::uint16_t>& de
   const cv::Mat img(height, width, CV_16UC1, const_cast<std::uint16_t*>(depth_mm.data()));
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", img, buf)) throw Error(path + ": PNG encoding failed");
-  detail::writeFileAtomic(path, std::string(buf.begin(), buf.end()));
+  core::writeFileAtomically<Error>(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
 }  // namespace drqn::sim

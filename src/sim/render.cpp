@@ -2,7 +2,7 @@
 #include "drqn/sim/render.hpp"
 #include "drqn/core/math.hpp"
 
-#include "io_detail.hpp"
+#include "drqn/core/files.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -225,7 +225,7 @@ cv::Mat sideBySide(const cv::Mat& left, const cv::Mat& right) {
 void writeImagePng(const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> buf;
   if (image.empty() || !cv::imencode(".png", image, buf)) throw Error(path + ": PNG encoding failed");
-  detail::writeFileAtomic(path, std::string(buf.begin(), buf.end()));
+  core::writeFileAtomically<Error>(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
 }  // namespace drqn::sim

@@ -2,7 +2,7 @@
 /// writing (exact round trip). Schema: docs/scenario-format.md.
 #include "drqn/sim/scenario.hpp"
 
-#include "io_detail.hpp"
+#include "drqn/core/files.hpp"
 #include "drqn/core/yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -292,6 +292,6 @@ std::string toYaml(const Scenario& s) {
   return os.str();
 }
 
-void saveScenario(const std::string& path, const Scenario& s) { detail::writeFileAtomic(path, toYaml(s)); }
+void saveScenario(const std::string& path, const Scenario& s) { core::writeFileAtomically<Error>(path, toYaml(s)); }
 
 }  // namespace drqn::sim

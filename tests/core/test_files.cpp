@@ -125,3 +125,19 @@ TEST(Files, WriteAtomicallyKeepsTheOldFileOnFailure) {
   EXPECT_EQ(read(p), "new");
   EXPECT_EQ(entries(d), 1u);
 }
+
+TEST(Files, WriteFileAtomicallyWritesItsPartsAndNamesThePath) {
+  const fs::path d = fresh("bytes");
+  const std::string p = (d / "out.bin").string();
+  drqn::core::writeFileAtomically(p, {"ab", "cd"});
+  EXPECT_EQ(read(p), "abcd");
+  EXPECT_EQ(entries(d), 1u);
+  const std::string missing = (d / "no" / "x.bin").string();
+  EXPECT_NE(errorOf([&] { drqn::core::writeFileAtomically(missing, "x"); }).find(missing + ": cannot open"),
+            std::string::npos);
+  struct ModuleError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  EXPECT_THROW(drqn::core::writeFileAtomically<ModuleError>(missing, "x"), ModuleError);
+  EXPECT_EQ(entries(d), 1u);
+}

@@ -9,9 +9,12 @@
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -126,8 +129,30 @@ inline void writeAtomically(const std::string& path, const std::function<void(co
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    throw FileError("cannot move the finished '" + tmp + "' to '" + path + "'");
+    throw FileError("cannot move the finished '" + tmp + "' to '" + path + "': " + ec.message());
   }
+}
+
+/// writeAtomically of `parts`, one after the other, as the file's bytes. Throws E (FileError by
+/// default) whose message names `path` and the reason.
+template <class E = FileError>
+void writeFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts) {
+  try {
+    writeAtomically(path, [&](const std::string& tmp) {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      if (!f) throw FileError(path + ": cannot open for writing: " + std::generic_category().message(errno));
+      for (const auto& part : parts) f.write(part.data(), static_cast<std::streamsize>(part.size()));
+      f.close();
+      if (!f) throw FileError(path + ": write failed");
+    });
+  } catch (const FileError& e) {
+    throw E(e.what());
+  }
+}
+
+template <class E = FileError>
+void writeFileAtomically(const std::string& path, std::string_view bytes) {
+  writeFileAtomically<E>(path, {bytes});
 }
 
 /// A folder written under a temporary sibling name: removed with its contents when destroyed,

@@ -57,7 +57,7 @@ void Trainer::writeCheckpoint() {
     for (auto v : rs) e["rng"].push_back(std::to_string(v));
     st["envs"].push_back(e);
   }
-  writeTextAtomically(dir / "trainer_state.yaml", YAML::Dump(st) + "\n");
+  core::writeFileAtomically<Error>((dir / "trainer_state.yaml").string(), YAML::Dump(st) + "\n");
   fs::rename(dir / "checkpoint.bin.tmp", dir / "checkpoint.bin");
 }
 

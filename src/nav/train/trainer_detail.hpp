@@ -2,6 +2,7 @@
 /// files share (internal header).
 #pragma once
 
+#include "drqn/core/files.hpp"
 #include "drqn/nav/train/trainer.hpp"
 #include "drqn/rl/policy.hpp"
 #include "drqn/sim/env.hpp"
@@ -32,16 +33,6 @@ inline std::string hexDouble(double v) {
   return buf;
 }
 inline double parseDouble(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
-
-inline void writeTextAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw Error(path.string() + ": cannot write");
-  }
-  fs::rename(tmp, path);
-}
 
 inline const char* const kLogHeader =
     "env_steps,episode,level,return,success,collision,timeout,length,epsilon,mean_loss,mean_q,wall_s\n";

@@ -168,7 +168,7 @@ void Trainer::appendLogs() {
                   e.mean_q, e.wall_s);
     log << line;
   }
-  writeTextAtomically(dir / "log.csv", log.str());
+  core::writeFileAtomically<Error>((dir / "log.csv").string(), log.str());
   std::ostringstream ev;
   ev << kEvalHeader;
   for (const auto& e : evals_) {
@@ -179,7 +179,7 @@ void Trainer::appendLogs() {
                   m.reach_time, m.aavc, e.wall_s);
     ev << line;
   }
-  writeTextAtomically(dir / "eval.csv", ev.str());
+  core::writeFileAtomically<Error>((dir / "eval.csv").string(), ev.str());
 }
 
 void Trainer::writeCurve() const {
