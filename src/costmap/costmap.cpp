@@ -360,6 +360,9 @@ void CostmapConfig::validate() const {
   if (!std::isfinite(floor_height_m)) fail("floor_height_m", floor_height_m, "must be finite");
   if (!std::isfinite(max_height_m) || max_height_m <= floor_height_m)
     fail("max_height_m", max_height_m, "must be finite and > floor_height_m");
+  // The slice's bounds are finite even while it is off (as the YAML reader always refused).
+  if (!std::isfinite(slice_min_height_m)) fail("slice_min_height_m", slice_min_height_m, "must be finite");
+  if (!std::isfinite(slice_max_height_m)) fail("slice_max_height_m", slice_max_height_m, "must be finite");
   if (slice_2d) {
     if (!std::isfinite(slice_min_height_m) || slice_min_height_m < floor_height_m)
       fail("slice_min_height_m", slice_min_height_m, "must be finite and >= floor_height_m");

@@ -132,7 +132,7 @@ TEST(CostmapConfigTest, FromYaml) {
   EXPECT_NE(errorOf([] { CostmapConfig::fromYaml(YAML::Load("{sise: 4.0}")); }).find("'sise'"),
             std::string::npos);
   EXPECT_NE(errorOf([] { CostmapConfig::fromYaml(YAML::Load("{resolution: abc}")); })
-                .find("'resolution'"),
+                .find("costmap.resolution: bad value 'abc' (line 1)"),
             std::string::npos);
   EXPECT_NE(errorOf([] { CostmapConfig::fromYaml(YAML::Load("{size: 5.9}")); }).find("size_m"),
             std::string::npos);

@@ -111,6 +111,8 @@ TEST(CostmapSlice, YamlKeysAndValidation) {
   EXPECT_NE(message("{slice_2d: maybe}").find("slice_2d"), std::string::npos);
   // Out-of-range bounds are only checked when the slice is on.
   EXPECT_NO_THROW(CostmapConfig::fromYaml(YAML::Load("{slice_2d: false, slice_max_height: 2.0}")));
+  // They are finite even then.
+  EXPECT_NE(message("{slice_2d: false, slice_max_height: .inf}").find("slice_max_height_m"), std::string::npos);
 }
 
 }  // namespace

@@ -64,11 +64,27 @@ struct CostmapConfig {
   int cells() const;
   /// Throws Error naming the first field out of its domain.
   void validate() const;
-  /// Reads keys size, resolution, floor_height, max_height, slice_2d, slice_min_height,
-  /// slice_max_height, robot_radius, memory_subdivision, raytrace_clearing, clearing_margin,
-  /// clearing_height_margin, decay, decay_time (metres, seconds); absent keys keep their
-  /// defaults; an unknown key or a bad value throws Error naming it. Validates.
+  /// Reads the keys of visitKeys (metres, seconds); absent keys keep their defaults; an
+  /// unknown key or a bad value throws Error naming it and its line. Validates.
   static CostmapConfig fromYaml(const YAML::Node& node);
+  /// The key table (core/keys.hpp).
+  template <class V>
+  static void visitKeys(CostmapConfig& c, V& v) {
+    v("size", c.size_m, "m", "side of the square window (an even number of cells)");
+    v("resolution", c.resolution_m, "m", "cell edge of the exported image");
+    v("floor_height", c.floor_height_m, "m", "points below this are floor");
+    v("max_height", c.max_height_m, "m", "points above this are ignored");
+    v("slice_2d", c.slice_2d, "", "2D-laser emulation: only the slice's points mark obstacles");
+    v("slice_min_height", c.slice_min_height_m, "m", "bottom of the slice");
+    v("slice_max_height", c.slice_max_height_m, "m", "top of the slice");
+    v("robot_radius", c.robot_radius_m, "m", "footprint radius");
+    v("memory_subdivision", c.memory_subdivision, "", "memory cells per image cell edge");
+    v("raytrace_clearing", c.raytrace_clearing, "", "clear the cells each valid ray passed through");
+    v("clearing_margin", c.clearing_margin_m, "m", "a ray stops clearing this far before its obstacle point");
+    v("clearing_height_margin", c.clearing_height_margin_m, "m", "heights a ray must clear an obstacle cell's points by");
+    v("decay", c.decay, "", "forget obstacle cells not re-marked for decay_time");
+    v("decay_time", c.decay_time_s, "s", "age after which an obstacle decays");
+  }
 };
 
 }  // namespace drqn::costmap

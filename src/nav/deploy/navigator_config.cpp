@@ -2,6 +2,7 @@
 /// configuration that sees what a simulated environment sees.
 #include "drqn/nav/deploy/navigator.hpp"
 
+#include "drqn/core/keys.hpp"
 #include "drqn/core/math.hpp"
 #include "drqn/nav/control/policy.hpp"
 #include "drqn/perception/perception.hpp"
@@ -36,6 +37,15 @@ std::string num(double v) {
   return buf;
 }
 using nav::detail::num6;
+
+// `name:` and the keys below it, as a YAML block.
+std::string section(const char* name, const YAML::Node& keys) {
+  YAML::Node root;
+  root[name] = keys;
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
 
 std::string lineOf(const YAML::Node& n) { return " (line " + std::to_string(n.Mark().line + 1) + ")"; }
 
@@ -369,16 +379,7 @@ std::string NavigatorConfig::toYaml() const {
     << "\n  max_height: " << num(pipeline.max_height_m) << "\n  reference_pcl: " << (pipeline.reference_pcl ? "true" : "false")
     << "\n  threads: " << pipeline.threads << "\n  rescue_neighbors: " << pipeline.rescue_neighbors
     << "\n  rescue_radius: " << num(pipeline.rescue_radius_m) << "\n"
-    << "costmap:\n"
-    << "  size: " << num(costmap.size_m) << "\n  resolution: " << num(costmap.resolution_m)
-    << "\n  floor_height: " << num(costmap.floor_height_m) << "\n  max_height: " << num(costmap.max_height_m)
-    << "\n  slice_2d: " << (costmap.slice_2d ? "true" : "false") << "\n  slice_min_height: " << num(costmap.slice_min_height_m)
-    << "\n  slice_max_height: " << num(costmap.slice_max_height_m)
-    << "\n  robot_radius: " << num(costmap.robot_radius_m) << "\n  memory_subdivision: " << costmap.memory_subdivision
-    << "\n  raytrace_clearing: " << (costmap.raytrace_clearing ? "true" : "false")
-    << "\n  clearing_margin: " << num(costmap.clearing_margin_m)
-    << "\n  clearing_height_margin: " << num(costmap.clearing_height_margin_m) << "\n  decay: " << (costmap.decay ? "true" : "false")
-    << "\n  decay_time: " << num(costmap.decay_time_s) << "\n"
+    << section("costmap", core::keys::write(costmap))
     << "frame_stack: " << frame_stack << "\n"
     << "period: " << num(period_s) << "\n"
     << "goal_tolerance: " << num(goal_tolerance_m) << "\n"
