@@ -102,6 +102,16 @@ double degreesFor(double rad) {
   return best;
 }
 
+// Runs `f`; an exception from it is rethrown as NavigatorError("navigator config: <part><what><suffix>").
+template <class F>
+void checkPart(const char* part, F&& f, const std::string& suffix = "") {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    throw NavigatorError(std::string("navigator config: ") + part + e.what() + suffix);
+  }
+}
+
 void positive(double v, const std::string& field) {
   if (!(std::isfinite(v) && v > 0.0)) {
     throw NavigatorError("navigator config: " + field + " = " + num6(v) + " must be finite and > 0");
@@ -161,27 +171,13 @@ void NavigatorConfig::validate() const {
   }
   positive(robot_radius_m, "robot.radius");
   positive(robot_height_m, "robot.height");
-  try {
+  checkPart("camera: ", [&] {
     camera().validate();
     mount.cameraToRobot();
-  } catch (const std::exception& e) {
-    throw NavigatorError(std::string("navigator config: camera: ") + e.what());
-  }
-  try {
-    pipeline.validate();
-  } catch (const std::exception& e) {
-    throw NavigatorError(std::string("navigator config: pipeline: ") + e.what());
-  }
-  try {
-    costmap.validate();
-  } catch (const std::exception& e) {
-    throw NavigatorError(std::string("navigator config: costmap: ") + e.what());
-  }
-  try {
-    controller.validate();
-  } catch (const std::exception& e) {
-    throw NavigatorError(std::string("navigator config: ") + e.what());
-  }
+  });
+  checkPart("pipeline: ", [&] { pipeline.validate(); });
+  checkPart("costmap: ", [&] { costmap.validate(); });
+  checkPart("", [&] { controller.validate(); });
   if (controller.recovery.on_veto)
     throw NavigatorError("navigator config: controller.recovery.shield: the Navigator's fallback drives on stalls only");
   for (double v : {mount.x_m, mount.y_m, mount.z_m, mount.roll_rad, mount.pitch_rad, mount.yaw_rad}) {
@@ -244,28 +240,13 @@ NavigatorConfig NavigatorConfig::fromYaml(const YAML::Node& n) {
     }
     if (cam["min_range"]) c.min_range_m = readFinite(cam["min_range"], "camera.min_range");
     if (cam["max_range"]) c.max_range_m = readFinite(cam["max_range"], "camera.max_range");
-    if (cam["mount"]) {
-      try {
-        c.mount = pointcloud::CameraMount::fromYaml(cam["mount"]);
-      } catch (const std::exception& e) {
-        throw NavigatorError(std::string("navigator config: camera.mount: ") + e.what() + lineOf(cam["mount"]));
-      }
-    }
+    if (const YAML::Node m = cam["mount"])
+      checkPart("camera.mount: ", [&] { c.mount = pointcloud::CameraMount::fromYaml(m); }, lineOf(m));
   }
-  if (n["pipeline"]) {
-    try {
-      c.pipeline = pointcloud::PipelineConfig::fromYaml(n["pipeline"]);
-    } catch (const std::exception& e) {
-      throw NavigatorError(std::string("navigator config: pipeline: ") + e.what() + lineOf(n["pipeline"]));
-    }
-  }
-  if (n["costmap"]) {
-    try {
-      c.costmap = costmap::CostmapConfig::fromYaml(n["costmap"]);
-    } catch (const std::exception& e) {
-      throw NavigatorError(std::string("navigator config: costmap: ") + e.what() + lineOf(n["costmap"]));
-    }
-  }
+  if (const YAML::Node p = n["pipeline"])
+    checkPart("pipeline: ", [&] { c.pipeline = pointcloud::PipelineConfig::fromYaml(p); }, lineOf(p));
+  if (const YAML::Node m = n["costmap"])
+    checkPart("costmap: ", [&] { c.costmap = costmap::CostmapConfig::fromYaml(m); }, lineOf(m));
   // The robot's size sets the footprint and the height cut unless those are given; given
   // both, they must agree (validate()).
   c.robot_radius_m = c.costmap.robot_radius_m;
