@@ -1,14 +1,18 @@
 #include "drqn/nav/train/train_config.hpp"
 
+#include "drqn/core/keys.hpp"
 #include "drqn/nav/control/policy.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 namespace drqn::nav {
 namespace {
@@ -38,6 +42,212 @@ void read(const YAML::Node& node, const std::string& section, const char* key, T
 }
 
 [[noreturn]] void bad(const std::string& key, const std::string& why) { throw Error(key + ": " + why); }
+
+template <class T>
+struct IsOptional : std::false_type {};
+template <class T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
+// The key tables of the sections: each key once, in the order written, for reading
+// (SectionReader), writing (SectionWriter) and the known-key check (keysOf).
+struct ArchitectureKeys {
+  using Config = rl::NetworkConfig;
+  template <class F>
+  static void visit(Config& n, F& f) {
+    f("lstm_hidden", n.lstm_hidden);
+    f("fc", n.fc);
+    f("dueling", n.dueling);
+    f("unroll", n.unroll);
+    f("frames_per_step", n.frames_per_step);
+  }
+};
+
+struct AgentKeys {
+  using Config = rl::DqnConfig;
+  template <class F>
+  static void visit(Config& a, F& f) {
+    f.choice("optimizer", a.optimizer.kind, {{"adam", rl::OptimizerKind::Adam}, {"rmsprop", rl::OptimizerKind::RmsProp}});
+    f("learning_rate", a.optimizer.learning_rate);
+    f("gamma", a.gamma);
+    f("batch_size", a.batch_size);
+    f("replay_capacity", a.replay_capacity);
+    f("target_period", a.target_period);
+    f("tau", a.tau);
+    f("epsilon_start", a.epsilon_start);
+    f("epsilon_end", a.epsilon_end);
+    f("epsilon_decay_steps", a.epsilon_decay_steps);
+    f("double_q", a.double_q);
+    f.choice("loss", a.loss, {{"huber", rl::LossKind::Huber}, {"mse", rl::LossKind::Mse}});
+    f("huber_delta", a.huber_delta);
+    f("grad_clip", a.grad_clip);
+    f("stored_state", a.stored_state);
+    f("burn_in", a.burn_in);
+    f("n_step", a.n_step);
+    f("margin", a.margin);
+    f("margin_weight", a.margin_weight);
+    f("margin_weight_final", a.margin_weight_final);
+    f("margin_decay_updates", a.margin_decay_updates);
+  }
+};
+
+struct PpoKeys {
+  using Config = PpoTrainConfig;
+  template <class F>
+  static void visit(Config& p, F& f) {
+    auto& pa = p.agent;
+    f.choice("optimizer", pa.optimizer.kind, {{"adam", rl::OptimizerKind::Adam}, {"rmsprop", rl::OptimizerKind::RmsProp}});
+    f("learning_rate", pa.optimizer.learning_rate);
+    f("gamma", pa.gamma);
+    f("gae_lambda", pa.lambda);
+    f("clip", pa.clip);
+    f("value_coef", pa.value_coef);
+    f("entropy_coef", pa.entropy_coef);
+    f("rollout_steps", p.rollout_steps);
+    f("epochs", pa.epochs);
+    f("minibatch", pa.minibatch);
+    f("grad_clip", pa.grad_clip);
+    f("normalize_advantages", pa.normalize_advantages);
+  }
+};
+
+// train.eval_families, a list, is read and written beside this table.
+struct LoopKeys {
+  using Config = LoopConfig;
+  template <class F>
+  static void visit(Config& t, F& f) {
+    f("total_env_steps", t.total_env_steps);
+    f("num_envs", t.num_envs);
+    f("threads", t.threads);
+    f("updates_per_step", t.updates_per_step);
+    f("learning_starts", t.learning_starts);
+    f("eval_every", t.eval_every);
+    f("eval_episodes", t.eval_episodes);
+    f("eval_level", t.eval_level);
+    f("eval_seed", t.eval_seed);
+    f("checkpoint_every", t.checkpoint_every);
+    f("reward_scale", t.reward_scale);
+    f("max_wall_s", t.max_wall_s);
+    f("office_share", t.office_share);
+    f("coffee_share", t.coffee_share);
+    f("mix_after_curriculum", t.mix_after_curriculum);
+    f("init_model", t.init_model);
+    f("init_model_refilter", t.init_model_refilter);
+    f("teacher", t.teacher);
+    f("teacher_steps", t.teacher_steps);
+  }
+};
+
+struct CurriculumKeys {
+  using Config = CurriculumConfig;
+  template <class F>
+  static void visit(Config& c, F& f) {
+    f("enabled", c.enabled);
+    f("start_level", c.start_level);
+    f("window", c.window);
+    f("threshold", c.threshold);
+  }
+};
+
+// Reads the keys of `node` onto the fields; absent keys keep their values.
+struct SectionReader {
+  const YAML::Node& node;
+  std::string section;
+  template <class T>
+  void operator()(const char* key, T& field) {
+    if constexpr (IsOptional<T>::value) {
+      if (!node || !node[key]) return;
+      typename T::value_type v{};
+      read(node, section, key, v);
+      field = v;
+    } else {
+      read(node, section, key, field);
+    }
+  }
+  template <class E>
+  void choice(const char* key, E& field, core::keys::Choices<E> choices) {
+    if (!node || !node[key]) return;
+    std::string text, names;
+    read(node, section, key, text);
+    for (const auto& [name, value] : choices) {
+      if (text == name) {
+        field = value;
+        return;
+      }
+      names += (names.empty() ? "neither " : " nor ") + std::string(name);
+    }
+    bad(section + "." + key, "'" + text + "' is " + names);
+  }
+};
+
+// Writes `key: value` into a map (an unset optional is left out).
+struct SectionWriter {
+  YAML::Node& out;
+  template <class T>
+  void operator()(const char* key, const T& field) {
+    if constexpr (IsOptional<T>::value) {
+      if (field) out[key] = *field;
+    } else {
+      out[key] = field;
+    }
+  }
+  template <class E>
+  void choice(const char* key, const E& field, core::keys::Choices<E> choices) {
+    for (const auto& [name, value] : choices)
+      if (field == value) out[key] = name;
+  }
+};
+
+// Collects the keys of a table.
+struct KeyLister {
+  std::set<std::string> keys;
+  template <class T>
+  void operator()(const char* key, const T&) {
+    keys.insert(key);
+  }
+  template <class E>
+  void choice(const char* key, const E&, core::keys::Choices<E>) {
+    keys.insert(key);
+  }
+};
+
+// The keys of table T, and `extra` keys of the section.
+template <class T>
+std::set<std::string> keysOf(std::initializer_list<const char*> extra = {}) {
+  typename T::Config c{};
+  KeyLister l;
+  T::visit(c, l);
+  l.keys.insert(extra.begin(), extra.end());
+  return l.keys;
+}
+
+// Reads section `name` of `root` through table T onto `config`, after checking its keys.
+template <class T>
+void readSection(const YAML::Node& root, const char* name, typename T::Config& config,
+                 std::initializer_list<const char*> extra = {}) {
+  const YAML::Node node = root[name];
+  checkKeys(node, name, keysOf<T>(extra));
+  SectionReader r{node, name};
+  T::visit(config, r);
+}
+
+// Writes `config` through table T as a map.
+template <class T>
+YAML::Node writeSection(const typename T::Config& config) {
+  YAML::Node out;
+  SectionWriter w{out};
+  T::visit(const_cast<typename T::Config&>(config), w);  // the writer only reads
+  return out;
+}
+
+// C::fromYaml of section `name` (its own key table), any error as Error.
+template <class C>
+C readPart(const YAML::Node& root, const char* name) {
+  try {
+    return C::fromYaml(root[name]);
+  } catch (const std::exception& e) {
+    throw Error(e.what());
+  }
+}
 
 }  // namespace
 
@@ -192,7 +402,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   c.agent.network = networkPreset(c.network);
   // Optional changes to the preset's layer sizes (e.g. a small network for quick tests).
   const YAML::Node arch = root["architecture"];
-  checkKeys(arch, "architecture", {"convs", "lstm_hidden", "fc", "dueling", "unroll", "frames_per_step"});
+  checkKeys(arch, "architecture", keysOf<ArchitectureKeys>({"convs"}));
   if (arch) {
     auto& n = c.agent.network;
     if (arch["convs"]) {
@@ -208,86 +418,13 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
         }
       }
     }
-    read(arch, "architecture", "lstm_hidden", n.lstm_hidden);
-    read(arch, "architecture", "fc", n.fc);
-    read(arch, "architecture", "dueling", n.dueling);
-    read(arch, "architecture", "unroll", n.unroll);
-    read(arch, "architecture", "frames_per_step", n.frames_per_step);
+    SectionReader r{arch, "architecture"};
+    ArchitectureKeys::visit(n, r);
     c.architecture_node = YAML::Clone(arch);
   }
 
-  const YAML::Node a = root["agent"];
-  checkKeys(a, "agent", {"optimizer", "learning_rate", "gamma", "batch_size", "replay_capacity",
-                         "target_period", "tau", "epsilon_start", "epsilon_end", "epsilon_decay_steps",
-                         "double_q", "loss", "huber_delta", "grad_clip", "stored_state", "burn_in", "n_step",
-                         "margin", "margin_weight", "margin_weight_final", "margin_decay_updates"});
-  std::string optimizer = "adam", loss = "huber";
-  read(a, "agent", "optimizer", optimizer);
-  if (optimizer == "adam") {
-    c.agent.optimizer.kind = rl::OptimizerKind::Adam;
-  } else if (optimizer == "rmsprop") {
-    c.agent.optimizer.kind = rl::OptimizerKind::RmsProp;
-  } else {
-    bad("agent.optimizer", "'" + optimizer + "' is neither adam nor rmsprop");
-  }
-  read(a, "agent", "learning_rate", c.agent.optimizer.learning_rate);
-  read(a, "agent", "gamma", c.agent.gamma);
-  read(a, "agent", "batch_size", c.agent.batch_size);
-  read(a, "agent", "replay_capacity", c.agent.replay_capacity);
-  read(a, "agent", "target_period", c.agent.target_period);
-  read(a, "agent", "tau", c.agent.tau);
-  read(a, "agent", "epsilon_start", c.agent.epsilon_start);
-  read(a, "agent", "epsilon_end", c.agent.epsilon_end);
-  read(a, "agent", "epsilon_decay_steps", c.agent.epsilon_decay_steps);
-  read(a, "agent", "double_q", c.agent.double_q);
-  read(a, "agent", "loss", loss);
-  if (loss == "huber") {
-    c.agent.loss = rl::LossKind::Huber;
-  } else if (loss == "mse") {
-    c.agent.loss = rl::LossKind::Mse;
-  } else {
-    bad("agent.loss", "'" + loss + "' is neither huber nor mse");
-  }
-  read(a, "agent", "huber_delta", c.agent.huber_delta);
-  read(a, "agent", "grad_clip", c.agent.grad_clip);
-  read(a, "agent", "stored_state", c.agent.stored_state);
-  read(a, "agent", "burn_in", c.agent.burn_in);
-  read(a, "agent", "n_step", c.agent.n_step);
-  read(a, "agent", "margin", c.agent.margin);
-  read(a, "agent", "margin_weight", c.agent.margin_weight);
-  if (a && a["margin_weight_final"]) {
-    double final_weight = 0;
-    read(a, "agent", "margin_weight_final", final_weight);
-    c.agent.margin_weight_final = final_weight;
-  }
-  read(a, "agent", "margin_decay_updates", c.agent.margin_decay_updates);
-
-  const YAML::Node p = root["ppo"];
-  checkKeys(p, "ppo", {"optimizer", "learning_rate", "gamma", "gae_lambda", "clip", "value_coef", "entropy_coef",
-                       "rollout_steps", "epochs", "minibatch", "grad_clip", "normalize_advantages"});
-  {
-    auto& pa = c.ppo.agent;
-    std::string ppo_optimizer = "adam";
-    read(p, "ppo", "optimizer", ppo_optimizer);
-    if (ppo_optimizer == "adam") {
-      pa.optimizer.kind = rl::OptimizerKind::Adam;
-    } else if (ppo_optimizer == "rmsprop") {
-      pa.optimizer.kind = rl::OptimizerKind::RmsProp;
-    } else {
-      bad("ppo.optimizer", "'" + ppo_optimizer + "' is neither adam nor rmsprop");
-    }
-    read(p, "ppo", "learning_rate", pa.optimizer.learning_rate);
-    read(p, "ppo", "gamma", pa.gamma);
-    read(p, "ppo", "gae_lambda", pa.lambda);
-    read(p, "ppo", "clip", pa.clip);
-    read(p, "ppo", "value_coef", pa.value_coef);
-    read(p, "ppo", "entropy_coef", pa.entropy_coef);
-    read(p, "ppo", "rollout_steps", c.ppo.rollout_steps);
-    read(p, "ppo", "epochs", pa.epochs);
-    read(p, "ppo", "minibatch", pa.minibatch);
-    read(p, "ppo", "grad_clip", pa.grad_clip);
-    read(p, "ppo", "normalize_advantages", pa.normalize_advantages);
-  }
+  readSection<AgentKeys>(root, "agent", c.agent);
+  readSection<PpoKeys>(root, "ppo", c.ppo);
 
   const YAML::Node t = root["train"];
   if (c.algorithm == "ppo" && t) {
@@ -295,29 +432,7 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
       if (t[key]) bad(std::string("train.") + key, "a DQN setting; PPO updates after every ppo.rollout_steps");
     }
   }
-  checkKeys(t, "train", {"total_env_steps", "num_envs", "threads", "updates_per_step", "learning_starts",
-                         "eval_every", "eval_episodes", "eval_level", "eval_seed", "checkpoint_every", "reward_scale",
-                         "max_wall_s", "office_share", "coffee_share", "mix_after_curriculum", "eval_families",
-                         "init_model", "init_model_refilter", "teacher", "teacher_steps"});
-  read(t, "train", "total_env_steps", c.train.total_env_steps);
-  read(t, "train", "num_envs", c.train.num_envs);
-  read(t, "train", "threads", c.train.threads);
-  read(t, "train", "updates_per_step", c.train.updates_per_step);
-  read(t, "train", "learning_starts", c.train.learning_starts);
-  read(t, "train", "eval_every", c.train.eval_every);
-  read(t, "train", "eval_episodes", c.train.eval_episodes);
-  read(t, "train", "eval_level", c.train.eval_level);
-  read(t, "train", "eval_seed", c.train.eval_seed);
-  read(t, "train", "checkpoint_every", c.train.checkpoint_every);
-  read(t, "train", "reward_scale", c.train.reward_scale);
-  read(t, "train", "max_wall_s", c.train.max_wall_s);
-  read(t, "train", "office_share", c.train.office_share);
-  read(t, "train", "coffee_share", c.train.coffee_share);
-  read(t, "train", "mix_after_curriculum", c.train.mix_after_curriculum);
-  read(t, "train", "init_model", c.train.init_model);
-  read(t, "train", "init_model_refilter", c.train.init_model_refilter);
-  read(t, "train", "teacher", c.train.teacher);
-  read(t, "train", "teacher_steps", c.train.teacher_steps);
+  readSection<LoopKeys>(root, "train", c.train, {"eval_families"});
   if (!c.train.init_model.empty() && c.train.init_model[0] != '/') {  // relative to the file's folder
     c.train.init_model = std::filesystem::absolute(std::filesystem::path(base_dir) / c.train.init_model)
                              .lexically_normal()
@@ -335,29 +450,12 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
     }
   }
 
-  const YAML::Node cu = root["curriculum"];
-  checkKeys(cu, "curriculum", {"enabled", "start_level", "window", "threshold"});
-  read(cu, "curriculum", "enabled", c.curriculum.enabled);
-  read(cu, "curriculum", "start_level", c.curriculum.start_level);
-  read(cu, "curriculum", "window", c.curriculum.window);
-  read(cu, "curriculum", "threshold", c.curriculum.threshold);
+  readSection<CurriculumKeys>(root, "curriculum", c.curriculum);
 
-  try {
-    c.shield = ShieldConfig::fromYaml(root["shield"]);
-  } catch (const std::exception& e) {
-    throw Error(e.what());
-  }
+  c.shield = readPart<ShieldConfig>(root, "shield");
   if (c.shield.enabled && c.algorithm == "ppo") throw Error("shield.enabled: the shield needs algorithm dqn (Q-values)");
-  try {
-    c.waypoints = WaypointConfig::fromYaml(root["waypoints"]);
-  } catch (const std::exception& e) {
-    throw Error(e.what());
-  }
-  try {
-    c.tracker = TrackerConfig::fromYaml(root["tracker"]);
-  } catch (const std::exception& e) {
-    throw Error(e.what());
-  }
+  c.waypoints = readPart<WaypointConfig>(root, "waypoints");
+  c.tracker = readPart<TrackerConfig>(root, "tracker");
   if (c.waypoints.fine)
     throw Error("waypoints.fine: training steers on the observations' own maps; fine is for drqn-eval and the navigator");
   if (c.tracker.enabled && !c.waypoints.enabled)
@@ -387,68 +485,21 @@ YAML::Node TrainConfig::toYaml() const {
   root["network"] = network;
   if (architecture_node.IsMap()) root["architecture"] = architecture_node;  // (a default Node is Null, not absent)
   if (isPpo()) {
-    const auto& pa = ppo.agent;
-    YAML::Node p;
-    p["optimizer"] = pa.optimizer.kind == rl::OptimizerKind::Adam ? "adam" : "rmsprop";
-    p["learning_rate"] = pa.optimizer.learning_rate;
-    p["gamma"] = pa.gamma;
-    p["gae_lambda"] = pa.lambda;
-    p["clip"] = pa.clip;
-    p["value_coef"] = pa.value_coef;
-    p["entropy_coef"] = pa.entropy_coef;
-    p["rollout_steps"] = ppo.rollout_steps;
-    p["epochs"] = pa.epochs;
-    p["minibatch"] = pa.minibatch;
-    p["grad_clip"] = pa.grad_clip;
-    p["normalize_advantages"] = pa.normalize_advantages;
-    root["ppo"] = p;
+    root["ppo"] = writeSection<PpoKeys>(ppo);
+  } else {
+    root["agent"] = writeSection<AgentKeys>(agent);
   }
-  YAML::Node a;
-  a["optimizer"] = agent.optimizer.kind == rl::OptimizerKind::Adam ? "adam" : "rmsprop";
-  a["learning_rate"] = agent.optimizer.learning_rate;
-  a["gamma"] = agent.gamma;
-  a["batch_size"] = agent.batch_size;
-  a["replay_capacity"] = agent.replay_capacity;
-  a["target_period"] = agent.target_period;
-  a["tau"] = agent.tau;
-  a["epsilon_start"] = agent.epsilon_start;
-  a["epsilon_end"] = agent.epsilon_end;
-  a["epsilon_decay_steps"] = agent.epsilon_decay_steps;
-  a["double_q"] = agent.double_q;
-  a["loss"] = agent.loss == rl::LossKind::Huber ? "huber" : "mse";
-  a["huber_delta"] = agent.huber_delta;
-  a["grad_clip"] = agent.grad_clip;
-  a["stored_state"] = agent.stored_state;
-  a["burn_in"] = agent.burn_in;
-  a["n_step"] = agent.n_step;
-  a["margin"] = agent.margin;
-  a["margin_weight"] = agent.margin_weight;
-  if (agent.margin_weight_final) a["margin_weight_final"] = *agent.margin_weight_final;
-  a["margin_decay_updates"] = agent.margin_decay_updates;
-  if (!isPpo()) root["agent"] = a;
-  YAML::Node t;
-  t["total_env_steps"] = train.total_env_steps;
-  t["num_envs"] = train.num_envs;
-  t["threads"] = train.threads;
-  if (!isPpo()) {
-    t["updates_per_step"] = train.updates_per_step;
-    t["learning_starts"] = train.learning_starts;
+  YAML::Node t = writeSection<LoopKeys>(train);
+  // Keys of the other algorithm or left at "off" are not written.
+  if (isPpo()) {
+    t.remove("updates_per_step");
+    t.remove("learning_starts");
   }
-  t["eval_every"] = train.eval_every;
-  t["eval_episodes"] = train.eval_episodes;
-  t["eval_level"] = train.eval_level;
-  t["eval_seed"] = train.eval_seed;
-  t["checkpoint_every"] = train.checkpoint_every;
-  t["reward_scale"] = train.reward_scale;
-  t["max_wall_s"] = train.max_wall_s;
-  t["office_share"] = train.office_share;
-  t["coffee_share"] = train.coffee_share;
-  t["mix_after_curriculum"] = train.mix_after_curriculum;
-  if (!train.init_model.empty()) t["init_model"] = train.init_model;
-  if (train.init_model_refilter) t["init_model_refilter"] = true;
-  if (train.teacher != "none") {
-    t["teacher"] = train.teacher;
-    t["teacher_steps"] = train.teacher_steps;
+  if (train.init_model.empty()) t.remove("init_model");
+  if (!train.init_model_refilter) t.remove("init_model_refilter");
+  if (train.teacher == "none") {
+    t.remove("teacher");
+    t.remove("teacher_steps");
   }
   if (!train.eval_families.empty()) {
     YAML::Node f(YAML::NodeType::Sequence);
@@ -456,36 +507,10 @@ YAML::Node TrainConfig::toYaml() const {
     t["eval_families"] = f;
   }
   root["train"] = t;
-  YAML::Node cu;
-  cu["enabled"] = curriculum.enabled;
-  cu["start_level"] = curriculum.start_level;
-  cu["window"] = curriculum.window;
-  cu["threshold"] = curriculum.threshold;
-  root["curriculum"] = cu;
-  YAML::Node sh;
-  sh["enabled"] = shield.enabled;
-  sh["horizon"] = shield.horizon_s;
-  sh["margin"] = shield.margin_m;
-  root["shield"] = sh;
-  YAML::Node wp;
-  wp["enabled"] = waypoints.enabled;
-  wp["memory"] = waypoints.memory;
-  wp["inflation"] = waypoints.inflation_m;
-  wp["clearance"] = waypoints.clearance_m;
-  wp["clearance_cost"] = waypoints.clearance_cost;
-  wp["unknown_cost"] = waypoints.unknown_cost;
-  wp["blocked_cost"] = waypoints.blocked_cost;
-  wp["lookahead"] = waypoints.lookahead_m;
-  wp["world_size"] = waypoints.world_size_m;
-  root["waypoints"] = wp;
-  YAML::Node tr;
-  tr["enabled"] = tracker.enabled;
-  tr["clearance"] = tracker.clearance_m;
-  tr["horizon"] = tracker.horizon_m;
-  tr["lookahead"] = tracker.lookahead_m;
-  tr["turn"] = tracker.turn_deg;
-  tr["speed"] = tracker.speed_mps;
-  root["tracker"] = tr;
+  root["curriculum"] = writeSection<CurriculumKeys>(curriculum);
+  root["shield"] = core::keys::write(shield);
+  root["waypoints"] = core::keys::write(waypoints);
+  root["tracker"] = core::keys::write(tracker);
   root["env"] = env_node;
   return root;
 }
