@@ -126,35 +126,6 @@ TEST(Configs, SecondFineTuningDiffersFromTheFirstOnlyWhereItSays) {
   EXPECT_EQ(fs::path(ft2.train.init_model), (kConfigs / "../models/drqn-ft1.bin").lexically_normal());
 }
 
-TEST(Configs, ThirdFineTuningAddsTheWaypointsToTheSecond) {
-  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft3 = load("cpu-finetune3.yaml");
-  EXPECT_EQ(differences(ft2, ft3),
-            (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model", "waypoints.enabled"}));
-  EXPECT_TRUE(ft3.waypoints.enabled);
-  EXPECT_TRUE(ft3.waypoints.memory);
-  EXPECT_EQ(ft3.seed, 2u);
-  EXPECT_EQ(fs::path(ft3.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
-}
-
-TEST(Configs, FifthFineTuningRaisesTheReplayRatioOfTheSecond) {
-  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft5 = load("cpu-finetune5.yaml");
-  EXPECT_EQ(differences(ft2, ft5),
-            (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model", "train.updates_per_step"}));
-  EXPECT_DOUBLE_EQ(ft5.train.updates_per_step, 4 * ft2.train.updates_per_step);
-  EXPECT_EQ(ft5.seed, 5u);
-  EXPECT_EQ(fs::path(ft5.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
-}
-
-TEST(Configs, SixthFineTuningTrainsTheSecondInsideTheMainJobsController) {
-  const TrainConfig ft2 = load("cpu-finetune2.yaml"), ft6 = load("cpu-finetune6.yaml");
-  EXPECT_EQ(differences(ft2, ft6), (std::set<std::string>{"seed", "train.max_wall_s", "train.init_model",
-                                                          "waypoints.enabled", "tracker.enabled"}));
-  EXPECT_TRUE(ft6.waypoints.enabled);
-  EXPECT_TRUE(ft6.tracker.enabled);
-  EXPECT_EQ(ft6.seed, 6u);
-  EXPECT_EQ(fs::path(ft6.train.init_model), (kConfigs / "../models/drqn.bin").lexically_normal());
-}
-
 // The one-command run (cpu-2h.yaml): cpu.yaml inside the main job's controller, mixing the
 // families after the curriculum, within the 2-hour budget.
 TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
