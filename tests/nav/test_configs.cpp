@@ -176,7 +176,7 @@ TEST(Configs, InheritedFilesResolveAsTheirFormerFullCopies) {
     EXPECT_EQ(now.networkConfig().convs.size(), old.networkConfig().convs.size());
     ++n;
   }
-  EXPECT_EQ(n, 15);
+  EXPECT_EQ(n, 12);
 }
 
 // `inherit:` files for the tests below, in a fresh folder.

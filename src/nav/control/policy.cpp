@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 
 namespace drqn::nav {
 
@@ -85,6 +86,10 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
     }
     return x;
   };
+  // Reads the listed keys in order (the first missing or bad one throws).
+  auto readNumbers = [&](std::initializer_list<std::pair<const char*, double*>> keys) {
+    for (const auto& [key, field] : keys) *field = number(key);
+  };
   if (const auto* a = get("agent")) info.agent = *a;
   if (const auto* st = get("stored_state")) info.stored_state = *st == "1";
   if (const auto* slice = get("costmap.slice_2d")) {
@@ -113,8 +118,7 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
   if (const auto* sh = get("shield")) {
     info.shield.enabled = *sh == "1";
     if (info.shield.enabled) {
-      info.shield.horizon_s = number("shield.horizon");
-      info.shield.margin_m = number("shield.margin");
+      readNumbers({{"shield.horizon", &info.shield.horizon_s}, {"shield.margin", &info.shield.margin_m}});
       info.shield.validate();
     }
   }
@@ -123,13 +127,13 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
     w.enabled = *wp == "1";
     if (w.enabled) {
       w.memory = number("waypoints.memory") != 0;
-      w.inflation_m = number("waypoints.inflation");
-      w.clearance_m = number("waypoints.clearance");
-      w.clearance_cost = number("waypoints.clearance_cost");
-      w.unknown_cost = number("waypoints.unknown_cost");
-      w.blocked_cost = number("waypoints.blocked_cost");
-      w.lookahead_m = number("waypoints.lookahead");
-      w.world_size_m = number("waypoints.world_size");
+      readNumbers({{"waypoints.inflation", &w.inflation_m},
+                   {"waypoints.clearance", &w.clearance_m},
+                   {"waypoints.clearance_cost", &w.clearance_cost},
+                   {"waypoints.unknown_cost", &w.unknown_cost},
+                   {"waypoints.blocked_cost", &w.blocked_cost},
+                   {"waypoints.lookahead", &w.lookahead_m},
+                   {"waypoints.world_size", &w.world_size_m}});
       w.validate();
     }
   }
@@ -137,11 +141,11 @@ ModelInfo modelInfoFromMetadata(const std::string& metadata) {
     TrackerConfig& t = info.tracker;
     t.enabled = *tr == "1";
     if (t.enabled) {
-      t.clearance_m = number("tracker.clearance");
-      t.horizon_m = number("tracker.horizon");
-      t.lookahead_m = number("tracker.lookahead");
-      t.turn_deg = number("tracker.turn");
-      t.speed_mps = number("tracker.speed");
+      readNumbers({{"tracker.clearance", &t.clearance_m},
+                   {"tracker.horizon", &t.horizon_m},
+                   {"tracker.lookahead", &t.lookahead_m},
+                   {"tracker.turn", &t.turn_deg},
+                   {"tracker.speed", &t.speed_mps}});
       t.validate();
     }
   }
