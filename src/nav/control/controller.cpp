@@ -161,9 +161,12 @@ ControllerConfig ControllerConfig::fromMetadata(const std::string& metadata) {
 }
 
 std::unique_ptr<Policy> buildStack(std::unique_ptr<Policy> inner, const ControllerConfig& config,
-                                   const perception::SensingConfig& env, const DwaConfig& dwa) {
+                                   const perception::SensingConfig& env, const DwaConfig& dwa, StackParts* parts,
+                                   const StackLayer& inside_scan) {
   if (!inner) throw Error("controller: no policy to build the stack around");
   config.validate();
+  StackParts built;
+  built.model = dynamic_cast<ModelPolicy*>(inner.get());
   const double radius = env.robot.body.radius_m;
   if (config.shield.enabled) {
     auto* model = dynamic_cast<ModelPolicy*>(inner.get());
@@ -176,6 +179,7 @@ std::unique_ptr<Policy> buildStack(std::unique_ptr<Policy> inner, const Controll
   if (config.recovery.enabled) {
     auto recovery = std::make_unique<RecoveryPolicy>(
         std::move(policy), makeRecoveryController(config.recovery, env.costmap, dwa), config.recovery);
+    built.recovery = recovery.get();
     if (config.recovery.on_veto) {
       ShieldConfig veto = config.shield;
       veto.enabled = true;
@@ -188,9 +192,19 @@ std::unique_ptr<Policy> buildStack(std::unique_ptr<Policy> inner, const Controll
     planner.period_s = env.robot.period_s;
     auto steered = std::make_unique<WaypointPolicy>(std::move(policy), planner, env.costmap);
     steered->setTracker(config.tracker);
+    built.planner = steered.get();
     policy = std::move(steered);
   }
-  if (config.scan.enabled) policy = std::make_unique<ScanPolicy>(std::move(policy), config.scan, env.robot.period_s);
+  if (inside_scan) {
+    policy = inside_scan(std::move(policy));
+    if (!policy) throw Error("controller: the caller's layer returned no policy");
+  }
+  if (config.scan.enabled) {
+    auto scan = std::make_unique<ScanPolicy>(std::move(policy), config.scan, env.robot.period_s);
+    built.scan = scan.get();
+    policy = std::move(scan);
+  }
+  if (parts) *parts = built;
   return policy;
 }
 

@@ -314,17 +314,23 @@ WaypointPolicy::WaypointPolicy(std::unique_ptr<Policy> inner, const WaypointConf
 }
 
 WaypointPolicy::WaypointPolicy(const WaypointPolicy& other)
-    : inner_(other.inner_->clone()), steering_(other.steering_), tracked_(other.tracked_) {}
+    : inner_(other.inner_->clone()), steering_(other.steering_), tracked_(other.tracked_), heading_(other.heading_) {}
 
 void WaypointPolicy::reset() {
   tracked_ = false;
+  heading_.reset();
   inner_->reset();
   steering_.reset();
 }
 
 int WaypointPolicy::act(const perception::Observation& observation) {
   perception::Observation steered = observation;
-  steering_.steer(steered);
+  if (heading_) {
+    steering_.steer(steered, *heading_);
+    heading_.reset();
+  } else {
+    steering_.steer(steered);
+  }
   const int action = inner_->act(steered);
   // A stalled tracker is a stall like any other: the inner policy's recovery fallback comes first.
   const Driver inner = inner_->driver();

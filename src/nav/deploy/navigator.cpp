@@ -35,66 +35,88 @@ double maxAngularSpeed() {
 
 // ---- the navigator ---------------------------------------------------------------------------
 
+// Before the robot first moves after a reset, it turns in place toward a goal more than
+// `limit_rad` off its heading. The stack inside still acts on every frame (its frame history
+// stays whole); a turn is no stall. Inside the start scan: it starts after the scan.
+class TurnToGoalPolicy : public nav::Policy {
+ public:
+  TurnToGoalPolicy(std::unique_ptr<nav::Policy> inner, double limit_rad) : inner_(std::move(inner)), limit_(limit_rad) {}
+  TurnToGoalPolicy(const TurnToGoalPolicy& o)
+      : inner_(o.inner_->clone()), limit_(o.limit_), aligning_(o.aligning_), turning_(o.turning_) {}
+  void reset() override {
+    aligning_ = true;
+    turning_ = false;
+    inner_->reset();
+  }
+  int act(const perception::Observation& observation) override {
+    const int a = inner_->act(observation);
+    const double bearing = observation.state[1];
+    turning_ = aligning_ && std::abs(bearing) > limit_;
+    if (!turning_) {
+      aligning_ = false;
+      return a;
+    }
+    inner_->restartProgress();
+    return bearing > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal
+  }
+  void sense(const costmap::LocalCostmap& map) override { inner_->sense(map); }
+  std::unique_ptr<nav::Policy> clone() const override { return std::make_unique<TurnToGoalPolicy>(*this); }
+  std::string name() const override { return inner_->name() + "+turn"; }
+  nav::Driver driver() const override { return turning_ ? nav::Driver::Policy : inner_->driver(); }
+  void restartProgress() override { inner_->restartProgress(); }
+  /// Whether the last act() turned toward the goal.
+  bool turning() const { return turning_; }
+
+ private:
+  std::unique_ptr<nav::Policy> inner_;
+  double limit_;
+  bool aligning_ = true, turning_ = false;
+};
+
 struct Navigator::Impl {
   NavigatorConfig cfg;
-  nav::ModelPolicy policy;
   nav::ControllerConfig controller;  // the config's, or the model's
   perception::Perception perception;
+  // The model inside the controller's stack (nav::buildStack), with the turn toward the goal.
+  std::unique_ptr<nav::Policy> stack;
+  nav::StackParts parts;
+  TurnToGoalPolicy* turn = nullptr;
   bool has_last = false;
   double last_stamp = 0.0, last_odom_stamp = 0.0;
   double blind_since = -1.0;  // stamp of the first of the current run of frames without a finite point; -1: none
   core::Pose2D last_pose;
   Command last_command;
-  bool aligning = true;  // since the last reset: the goal has not yet come within turn_in_place_rad
-  // A model trained steered by waypoints is steered the same way, on a map around the goal.
-  std::optional<nav::WaypointSteering> steering;
   double steering_goal_x = 0.0, steering_goal_y = 0.0;
-  // Recovery: the straight-to-goal controller while the goal distance stalls.
-  std::optional<nav::StallMonitor> stall;
-  std::unique_ptr<nav::Policy> fallback;
-  // The start scan after each reset (off unless configured).
-  nav::StartScan scan;
 
   Impl(nav::ModelPolicy p, const NavigatorConfig& c)
       : cfg(c),
-        policy(std::move(p)),
-        controller(c.controller_from_model ? policy.info().controller : c.controller),
-        perception(c.camera(), c.pipeline, c.costmap, c.frame_stack),
-        scan(controller.scan, c.period_s) {
+        controller(c.controller_from_model ? p.info().controller : c.controller),
+        perception(c.camera(), c.pipeline, c.costmap, c.frame_stack) {
+    perception::SensingConfig sensing;  // what the stack reads: the costmap, the robot's radius and period
+    sensing.robot.body.radius_m = c.robot_radius_m;
+    sensing.robot.body.height_m = c.robot_height_m;
+    sensing.robot.period_s = c.period_s;
+    sensing.costmap = c.costmap;
     try {
-      if (controller.planner.enabled) {
-        nav::WaypointConfig w = controller.planner;
-        w.period_s = c.period_s;
-        steering.emplace(w, c.costmap);
-        steering->setTracker(controller.tracker);
-      }
-      if (controller.recovery.enabled) {
-        stall.emplace(controller.recovery);
-        fallback = nav::makeRecoveryController(controller.recovery, c.costmap);
-      }
-      if (controller.shield.enabled) {
-        policy.setShield(nav::ActionShield(controller.shield, c.costmap, c.robot_radius_m));
-      } else {
-        policy.setShield(std::nullopt);
-      }
+      stack = nav::buildStack(std::make_unique<nav::ModelPolicy>(std::move(p)), controller, sensing, nav::DwaConfig{},
+                              &parts, [&](std::unique_ptr<nav::Policy> inner) {
+                                auto t = std::make_unique<TurnToGoalPolicy>(std::move(inner), c.turn_in_place_rad);
+                                turn = t.get();
+                                return std::unique_ptr<nav::Policy>(std::move(t));
+                              });
     } catch (const nav::Error& e) {
       throw NavigatorError(std::string("navigator: controller: ") + e.what());
     }
   }
 
+  const nav::ModelPolicy& model() const { return *parts.model; }
+
   void clear() {
     perception.reset();
-    policy.reset();
-    if (steering) steering->reset();
-    if (stall) {
-      stall->reset();
-      fallback->reset();
-    }
-    scan.reset();
+    stack->reset();
     has_last = false;
     blind_since = -1.0;
     last_command = {};
-    aligning = true;
   }
 };
 
@@ -127,7 +149,7 @@ const NavigatorConfig& Navigator::config() const { return impl_->cfg; }
 const costmap::LocalCostmap& Navigator::costmap() const { return impl_->perception.costmap(); }
 const pcl::PointCloud<pcl::PointXYZ>& Navigator::filteredCloud() const { return impl_->perception.filteredCloud(); }
 
-std::string Navigator::modelDescription() const { return impl_->policy.qPolicy().network().config().toText(); }
+std::string Navigator::modelDescription() const { return impl_->model().qPolicy().network().config().toText(); }
 
 void Navigator::reset() { impl_->clear(); }
 
@@ -212,7 +234,7 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
       d.dropped_frames = static_cast<int>(std::lround(std::clamp(gap / cfg.period_s, 1.0, 1e9))) - 1;
       if (gap > cfg.max_frame_gap_s) {
         m.perception.restartHistory();
-        m.policy.reset();
+        m.parts.model->reset();
         d.history_restarted = true;
         note = "frame gap " + num6(gap) + " s > " + num6(cfg.max_frame_gap_s) + " s: frame history and LSTM state restarted";
       }
@@ -246,41 +268,32 @@ NavResult Navigator::update(const pcl::PointCloud<pcl::PointXYZ>& cloud, const O
                                   : perception::Velocity{m.last_command.v, m.last_command.omega};
     perception::Observation obs = m.perception.observation(pose, goal.x, goal.y, vel);
     const auto tp = Clock::now();
-    // The start scan, as nav::ScanPolicy: the policy, the planner and the recovery start after it.
-    int a = m.scan.step(obs.state[1]);
-    if (a >= 0) {
+    if (m.parts.planner) {
+      if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.parts.planner->restartPlan();  // a new goal
+      m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;
+      m.parts.planner->setHeading(odom.yaw);
+    }
+    m.stack->sense(m.perception.costmap());
+    const int a = m.stack->act(obs);
+    d.ms_policy = msSince(tp);
+    const nav::Driver who = m.stack->driver();
+    auto addNote = [&](const std::string& n) { note += std::string(note.empty() ? "" : "; ") + n; };
+    if (who == nav::Driver::Scan) {
+      // The start scan (nav::ScanPolicy): the policy, the planner and the recovery start after it.
       d.scanning = true;
-      note += std::string(note.empty() ? "" : "; ") + "start scan: turning in place (" +
-              std::to_string(m.scan.doneSteps()) + " of " + std::to_string(m.scan.steps()) + " steps)";
-      d.ms_policy = msSince(tp);
+      addNote("start scan: turning in place (" + std::to_string(m.parts.scan->scan().doneSteps()) + " of " +
+              std::to_string(m.parts.scan->scan().steps()) + " steps)");
     } else {
-      if (m.steering) {
-        if (goal.x != m.steering_goal_x || goal.y != m.steering_goal_y) m.steering->reset();  // a new goal
-        m.steering_goal_x = goal.x, m.steering_goal_y = goal.y;
-        m.steering->sense(m.perception.costmap());
-        m.steering->steer(obs, odom.yaw);
+      if (m.turn->turning()) {
+        addNote("goal " + num6(d.goal_bearing_rad * 180.0 / M_PI) + " deg off the heading: turning in place");
+      } else if (who == nav::Driver::Fallback) {
+        d.recovering = true;
+        addNote("no progress toward the goal: the recovery controller drives");
+      } else if (who == nav::Driver::Tracker) {
+        d.tracking = true;
+        addNote("a narrow passage ahead: the path tracker drives");
       }
-      a = m.policy.act(obs);  // runs also while turning in place: its frame history stays whole
-      const int fallback_action = m.fallback ? m.fallback->act(obs) : -1;  // sees every frame, as the model
-      d.ms_policy = msSince(tp);
-      if (m.aligning && std::abs(d.goal_bearing_rad) > cfg.turn_in_place_rad) {
-        a = d.goal_bearing_rad > 0 ? 6 : 0;  // (0, +0.9) or (0, -0.9): toward the goal
-        note += std::string(note.empty() ? "" : "; ") + "goal " + num6(d.goal_bearing_rad * 180.0 / M_PI) +
-                " deg off the heading: turning in place";
-        if (m.stall) m.stall->reset();  // turning in place is no stall: the window starts after it
-      } else {
-        m.aligning = false;
-        if (m.stall && m.stall->step(obs.state[0])) {
-          a = fallback_action;
-          d.recovering = true;
-          note += std::string(note.empty() ? "" : "; ") + "no progress toward the goal: the recovery controller drives";
-        } else if (m.steering && m.steering->trackerAction() >= 0) {
-          a = m.steering->trackerAction();
-          d.tracking = true;
-          note += std::string(note.empty() ? "" : "; ") + "a narrow passage ahead: the path tracker drives";
-        }
-      }
-      const auto& q = m.policy.qPolicy().qValues();
+      const auto& q = m.model().qPolicy().qValues();
       d.q_values.resize(static_cast<std::size_t>(q.rows()));
       for (Eigen::Index i = 0; i < q.rows(); ++i) d.q_values[static_cast<std::size_t>(i)] = q(i, 0);
     }

@@ -10,6 +10,7 @@
 #include "drqn/nav/control/waypoint.hpp"
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,13 +19,13 @@ namespace YAML {
 class Node;
 }
 
-namespace drqn::sim {
-struct EnvConfig;
-}
-
 namespace drqn::nav {
 
 class Policy;
+class ModelPolicy;
+class WaypointPolicy;
+class RecoveryPolicy;
+class ScanPolicy;
 struct DwaConfig;
 
 /// The `controller:` schema (YAML sections in brackets; every key optional, defaults off).
@@ -67,13 +68,28 @@ struct ControllerConfig {
   static ControllerConfig fromMetadata(const std::string& metadata);
 };
 
+/// Pointers into a stack that buildStack made (null where a part is off), for a caller that
+/// reads or steers a part: the Navigator's diagnostics and odometry heading. Valid while the
+/// stack lives.
+struct StackParts {
+  ModelPolicy* model = nullptr;       ///< the inner policy, when it is a ModelPolicy
+  WaypointPolicy* planner = nullptr;  ///< planner (and tracker)
+  RecoveryPolicy* recovery = nullptr;
+  ScanPolicy* scan = nullptr;
+};
+/// A layer of the caller's own around the stack built so far (the Navigator's turn toward the
+/// goal before it sets off).
+using StackLayer = std::function<std::unique_ptr<Policy>(std::unique_ptr<Policy>)>;
+
 /// Builds the stack around `inner` from `config`, the one place it is composed: the action
 /// shield on a ModelPolicy (shield), the recovery fallback (recovery, with `dwa` for a DWA
-/// fallback), the waypoint steering with its tracker (planner, tracker) and the start scan
-/// (scan), outermost last. `env` gives the costmap geometry, the robot's radius and period.
-/// Returns `inner` itself when nothing is enabled. Throws Error for a bad config or a shield
-/// on a policy that is not a ModelPolicy.
+/// fallback), the waypoint steering with its tracker (planner, tracker), then `inside_scan`
+/// when given, and the start scan (scan), outermost last. `env` gives the costmap geometry,
+/// the robot's radius and period. `parts`, when given, receives pointers to the parts. Returns
+/// `inner` itself when nothing is enabled. Throws Error for a bad config or a shield on a
+/// policy that is not a ModelPolicy.
 std::unique_ptr<Policy> buildStack(std::unique_ptr<Policy> inner, const ControllerConfig& config,
-                                   const perception::SensingConfig& env, const DwaConfig& dwa);
+                                   const perception::SensingConfig& env, const DwaConfig& dwa,
+                                   StackParts* parts = nullptr, const StackLayer& inside_scan = {});
 
 }  // namespace drqn::nav

@@ -47,6 +47,10 @@ class Policy {
   virtual std::string name() const = 0;
   /// Who chose the last act()'s action; a wrapper answers for itself or asks what it wraps.
   virtual Driver driver() const { return Driver::Policy; }
+  /// The caller overrode the last action with a turn of its own (the Navigator's turn toward
+  /// the goal): that is no stall, a recovery's progress window starts again. Wrappers pass it
+  /// on; no-op by default.
+  virtual void restartProgress() {}
 };
 
 /// Turns toward the goal and drives: ω is the goal bearing per second rounded to the nearest
@@ -180,6 +184,13 @@ class WaypointPolicy : public Policy {
   }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<WaypointPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+waypoints"; }
+  void restartProgress() override { inner_->restartProgress(); }
+  /// The robot's heading (rad, odometry frame) for the next act(): a real robot's odometry.
+  /// Without it the episode map's axes follow ω · period from the first step (the simulator's
+  /// loops). Used by the coarse planner only (the fine one reads the sensed costmap's).
+  void setHeading(double heading_rad) { heading_ = heading_rad; }
+  /// Forgets the episode map and the path (a new goal), keeping the inner policy's state.
+  void restartPlan() { steering_.reset(); }
   /// The tracker, or whoever drove inside.
   Driver driver() const override { return tracked_ ? Driver::Tracker : inner_->driver(); }
   /// Whether the last act() returned the passage tracker's action.
@@ -191,6 +202,7 @@ class WaypointPolicy : public Policy {
   std::unique_ptr<Policy> inner_;
   WaypointSteering steering_;
   bool tracked_ = false;
+  std::optional<double> heading_;
 };
 
 /// Acts with `primary` until the goal distance (observation.state[0]) has fallen by less than
@@ -211,6 +223,10 @@ class RecoveryPolicy : public Policy {
   }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<RecoveryPolicy>(*this); }
   std::string name() const override { return primary_->name() + "+recovery"; }
+  void restartProgress() override {
+    monitor_.reset();
+    primary_->restartProgress();
+  }
   Driver driver() const override { return recovering() ? Driver::Fallback : primary_->driver(); }
 
   const RecoveryConfig& config() const { return monitor_.config(); }
@@ -254,6 +270,7 @@ class ScanPolicy : public Policy {
   void sense(const costmap::LocalCostmap& map) override { inner_->sense(map); }
   std::unique_ptr<Policy> clone() const override { return std::make_unique<ScanPolicy>(*this); }
   std::string name() const override { return inner_->name() + "+scan"; }
+  void restartProgress() override { inner_->restartProgress(); }
   Driver driver() const override { return scan_.scanning() ? Driver::Scan : inner_->driver(); }
   const Policy& inner() const { return *inner_; }
   const StartScan& scan() const { return scan_; }
