@@ -1,6 +1,9 @@
 /// @file trainer_eval.cpp  The Trainer's held-out evaluations, progress, logs and curve.
 #include "drqn/nav/train/trainer.hpp"
 
+#include "drqn/nav/control/controller.hpp"
+#include "drqn/nav/control/dwa.hpp"
+
 #include "trainer_detail.hpp"
 #include "drqn/nav/eval/plot.hpp"
 #include "drqn/rl/serialize.hpp"
@@ -40,16 +43,16 @@ void Trainer::evaluate() {
   ModelInfo info;  // sensing not recorded: the evaluation uses this run's own environment
   info.agent = ppo_ ? "ppo" : "dqn";
   info.stored_state = !ppo_ && config_.agent.stored_state;
-  ModelPolicy policy(std::move(copy), info);
-  if (shield_) policy.setShield(*shield_);
-  std::unique_ptr<Policy> steered;
-  if (config_.waypoints.enabled) {
-    auto waypoint = std::make_unique<WaypointPolicy>(std::make_unique<ModelPolicy>(std::move(policy)),
-                                                     waypointConfig(), config_.env.costmap);
-    waypoint->setTracker(config_.tracker);
-    steered = std::move(waypoint);
-  }
-  const Policy& acting = steered ? *steered : static_cast<const Policy&>(policy);
+  // The run's own stack (shield, planner, tracker) around the network, by the one function
+  // that builds every stack.
+  ControllerConfig controller;
+  controller.shield = config_.shield;
+  controller.planner = config_.waypoints;
+  controller.tracker = config_.tracker;
+  controller.tracker.enabled = config_.tracker.enabled && config_.waypoints.enabled;
+  const std::unique_ptr<Policy> stack =
+      buildStack(std::make_unique<ModelPolicy>(std::move(copy), info), controller, config_.env, DwaConfig{});
+  const Policy& acting = *stack;
   EvalOptions opt;
   opt.episodes = config_.train.eval_episodes;
   opt.first_seed = config_.train.eval_seed;
