@@ -95,25 +95,22 @@ NetworkConfig NetworkConfig::fromText(const std::string& text) {
   NetworkConfig c;
   std::istringstream in(text);
   std::string line;
-  auto toInt = [](const std::string& k, const std::string& v) {
+  // The whole of `v` read by `parse` (std::stoi or std::stod), else FormatError naming key `k`.
+  auto toNumber = [](auto parse, const char* kind, const std::string& k, const std::string& v) {
     try {
       std::size_t pos = 0;
-      const int x = std::stoi(v, &pos);
+      const auto x = parse(v, &pos);
       if (pos != v.size()) throw std::invalid_argument(v);
       return x;
     } catch (const std::exception&) {
-      throw FormatError("architecture: bad integer for '" + k + "': '" + v + "'");
+      throw FormatError(std::string("architecture: bad ") + kind + " for '" + k + "': '" + v + "'");
     }
   };
-  auto toDouble = [](const std::string& k, const std::string& v) {
-    try {
-      std::size_t pos = 0;
-      const double x = std::stod(v, &pos);
-      if (pos != v.size()) throw std::invalid_argument(v);
-      return x;
-    } catch (const std::exception&) {
-      throw FormatError("architecture: bad number for '" + k + "': '" + v + "'");
-    }
+  auto toInt = [&](const std::string& k, const std::string& v) {
+    return toNumber([](const std::string& s, std::size_t* p) { return std::stoi(s, p); }, "integer", k, v);
+  };
+  auto toDouble = [&](const std::string& k, const std::string& v) {
+    return toNumber([](const std::string& s, std::size_t* p) { return std::stod(s, p); }, "number", k, v);
   };
   auto split = [](const std::string& v, char sep) {
     std::vector<std::string> parts;
