@@ -43,7 +43,11 @@ void PerceptionAuditor::reset() {
 }
 
 namespace {
-std::int64_t cellKey(std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); }
+// One key per cell (i, j): i in the high 32 bits, j in the low (two's complement, no overflow).
+std::int64_t cellKey(std::int64_t i, std::int64_t j) {
+  const std::uint64_t key = (static_cast<std::uint64_t>(i) << 32) ^ (static_cast<std::uint64_t>(j) & 0xffffffffu);
+  return static_cast<std::int64_t>(key);
+}
 }  // namespace
 
 void PerceptionAuditor::trueCells(const std::vector<sim::Primitive>& primitives, const core::Pose2D& sensed,
