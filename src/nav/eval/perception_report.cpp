@@ -116,7 +116,8 @@ bool PerceptionAuditor::seen(std::int64_t key) const {
 
 void PerceptionAuditor::observe(const std::vector<sim::Primitive>& primitives, const core::Pose2D& sensed,
                                 const std::uint8_t* image, int rows, int cols) {
-  std::unordered_map<std::int64_t, Cell> cells;
+  auto& cells = cells_;
+  cells.clear();
   trueCells(primitives, sensed, camera_.max_range_m + 1.0, sensed, cells);
   const double near = body_.radius_m + near_m_;
   for (const auto& [key, cell] : cells) {
@@ -128,7 +129,8 @@ void PerceptionAuditor::observe(const std::vector<sim::Primitive>& primitives, c
 
 void PerceptionAuditor::collision(const std::vector<sim::Primitive>& primitives, const core::Pose2D& hit,
                                   const std::uint8_t* image, int rows, int cols, const core::Pose2D& sensed) {
-  std::unordered_map<std::int64_t, Cell> cells;
+  auto& cells = cells_;
+  cells.clear();
   trueCells(primitives, sensed, body_.radius_m + 0.5 * std::sqrt(2.0) * resolution_m_, hit, cells);
   int shown = PerceptionReport::Free;
   bool any_seen = false;

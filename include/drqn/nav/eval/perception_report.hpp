@@ -74,6 +74,7 @@ class PerceptionAuditor {
   double resolution_m_;
   double near_m_;
   std::unordered_map<std::int64_t, int> views_;  // frames each cell has been in view
+  std::unordered_map<std::int64_t, Cell> cells_;  // scratch: the true cells of one call
   PerceptionReport report_;
 };
 
