@@ -2,6 +2,7 @@
 // random, office-like and coffee-like scenarios or of a scenario file, with the paper's metrics.
 #include "drqn/nav/control/controller.hpp"
 #include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/train/oracle.hpp"
 #include "drqn/nav/eval/evaluate.hpp"
 #include "drqn/core/files.hpp"
 #include "drqn/core/keys.hpp"
@@ -59,8 +60,8 @@ int main(int argc, char** argv) {
   bool quiet = false, strict = false, perception_report = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
-                 "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap)")
-      ->check(CLI::IsMember({"model", "greedy", "dwa"}))
+                 "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap) | oracle (a planner on the simulator's ground truth, the teacher train.teacher: oracle)")
+      ->check(CLI::IsMember({"model", "greedy", "dwa", "oracle"}))
       ->capture_default_str();
   app.add_option("--controller", controller_name,
                  "what sits between the policy and the wheels (docs/controller.md): none (the policy alone), "
@@ -145,7 +146,7 @@ int main(int argc, char** argv) {
     if (!dwa_config_path.empty() && policy_name == "model" && controller_name == "none")
       throw nav::Error("--dwa-config needs --policy dwa or a controller with the DWA recovery");
     const nav::DwaConfig dwa = dwa_config_path.empty() ? nav::DwaConfig{} : nav::DwaConfig::load(dwa_config_path);
-    if (policy_name == "greedy" || policy_name == "dwa") {
+    if (policy_name == "greedy" || policy_name == "dwa" || policy_name == "oracle") {
       if (!model_path.empty()) throw nav::Error("--model and --policy " + policy_name + " exclude each other");
     } else {
       if (model_path.empty()) throw nav::Error("give --model FILE (or --policy greedy)");
@@ -191,8 +192,11 @@ int main(int argc, char** argv) {
     if (controller.shield.enabled && policy_name != "model") throw nav::Error("controller shield.enabled needs --policy model");
     if (!policy) {
       if (policy_name == "greedy") policy = std::make_unique<nav::GreedyGoalPolicy>();
+      else if (policy_name == "oracle") policy = std::make_unique<nav::OraclePolicy>();
       else policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
     }
+    if (policy_name == "oracle" && controller.any())
+      throw nav::Error("--policy oracle drives alone: give --controller none");
     policy = nav::buildStack(std::move(policy), controller, base, dwa);
     const nav::ModelPolicy* model_policy = nullptr;
     {
@@ -357,6 +361,7 @@ int main(int argc, char** argv) {
       }
     }
     const std::string policy_text = policy_name == "greedy" ? "greedy (straight to the goal)"
+                                    : policy_name == "oracle" ? "oracle (the ground-truth planner)"
                                     : policy_name == "dwa"  ? "dwa (" + (dwa_config_path.empty() ? std::string("default parameters") : dwa_config_path) + ")"
                                                             : model_path;
     char shield_text[96] = "";

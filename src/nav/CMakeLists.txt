@@ -32,5 +32,5 @@ drqn_module(deploy
 
 drqn_module(nav
   SOURCES eval/evaluate.cpp eval/collision.cpp eval/perception_report.cpp eval/plot.cpp train/train_config.cpp train/train_config_load.cpp
-          train/trainer.cpp train/trainer_eval.cpp train/trainer_checkpoint.cpp
+          train/trainer.cpp train/trainer_eval.cpp train/trainer_checkpoint.cpp train/oracle.cpp
   PUBLIC_DEPS drqn::control drqn::deploy drqn::sim drqn::rl)

@@ -1,6 +1,7 @@
 #include "drqn/nav/train/trainer.hpp"
 
 #include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/train/oracle.hpp"
 
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
@@ -350,23 +351,24 @@ TEST(Trainer, ShortRunImprovesHeldOutSuccess) {
   EXPECT_TRUE(fs::exists(dir / "curve.png"));
 }
 
-// With a teacher (the hybrid stack around the straight-to-goal policy) labelling every step and
-// driving a falling share of them, a stop and resume mid-episode gives the run of one go: the
-// teacher's state is rebuilt by replaying the episode to it.
-TEST(Trainer, ResumeWithATeacherGivesTheSameWeights) {
+// With a teacher (the hybrid stack around the straight-to-goal policy, or the oracle on the ground
+// truth) labelling every step and driving a falling share of them, a stop and resume mid-episode
+// gives the run of one go: the teacher's state is rebuilt by replaying the episode to it.
+class TrainerTeacherResume : public ::testing::TestWithParam<const char*> {};
+TEST_P(TrainerTeacherResume, GivesTheSameWeights) {
   TrainConfig c = tinyConfig();
-  c.train.teacher = "hybrid";
+  c.train.teacher = GetParam();
   c.train.teacher_steps = 200;
   c.agent.margin_weight = 1.0;
   c.validate();
-  const fs::path taught = expectExactResume(c, "_teacher");
+  const fs::path taught = expectExactResume(c, std::string("_teacher_") + GetParam());
   // The teacher changed the run: without it the same seed trains other weights.
   c.train.teacher = "none";
   c.train.teacher_steps = 0;
   c.train.learning_starts = 40;
   c.train.eval_every = 0;
   c.train.total_env_steps = 240;
-  const fs::path plain = freshDir("teacher_none");
+  const fs::path plain = freshDir(std::string("teacher_none_") + GetParam());
   {
     std::atomic<bool> stop{false};
     Trainer t(c, plain.string(), false);
@@ -375,6 +377,7 @@ TEST(Trainer, ResumeWithATeacherGivesTheSameWeights) {
   }
   EXPECT_NE(bytesOf(taught / "final.bin"), bytesOf(plain / "final.bin"));
 }
+INSTANTIATE_TEST_SUITE_P(Trainer, TrainerTeacherResume, ::testing::Values("hybrid", "oracle"));
 
 TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   auto message = [](const std::string& yaml) {
@@ -395,13 +398,58 @@ TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   const TrainConfig back = TrainConfig::fromYaml(c.toYaml());
   EXPECT_EQ(back.train.teacher, "hybrid");
   EXPECT_EQ(back.train.teacher_steps, 1000);
+  EXPECT_EQ(message("{train: {teacher: oracle, teacher_steps: 1000}}"), "no error");
+  EXPECT_EQ(TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle}}")).toYaml()).train.teacher,
+            "oracle");
+  EXPECT_NE(message("{algorithm: ppo, train: {teacher: oracle}}").find("needs algorithm dqn"), std::string::npos);
 }
 
-// A tiny network trained for 6 000 steps with the teacher driving at first and the large-margin
-// loss on its labels picks the teacher's action on at least 90 % of held-out states (those the
-// teacher visits on 40 held-out seeds of level 0, the network seeing the same observations;
-// 92.4 % measured). With the hybrid preset as the teacher the same run reaches 87 %: its start
-// scan and tracker act on what the student does not see (the scan's progress, the planned path).
+// Trains the tiny network for 6 000 steps on level 0 with `teacher` driving at first (its share
+// falling to 0 over the run) and the large-margin loss on its labels.
+ModelPolicy trainStudent(TrainConfig c, const std::string& teacher, const fs::path& dir, double updates_per_step) {
+  c.train.teacher = teacher;
+  c.train.total_env_steps = 6000;
+  c.train.teacher_steps = 6000;
+  c.train.eval_every = 0;
+  c.train.updates_per_step = updates_per_step;
+  c.agent.margin_weight = 1.0;
+  c.validate();
+  Trainer t(c, (dir / "run").string(), false);
+  std::atomic<bool> stop{false};
+  t.run(stop, {});
+  t.saveModel((dir / "student.bin").string());
+  return ModelPolicy::load((dir / "student.bin").string());
+}
+
+// The share of the states the teacher visits, driving, on `seeds` held-out seeds (200 steps at
+// most each) on which the student picks the teacher's action; their number into `states`.
+double agreement(const TrainConfig& c, Policy& teacher, ModelPolicy& student, int seeds, int& states) {
+  int agree = 0;
+  states = 0;
+  for (std::uint64_t seed = c.train.eval_seed; seed < c.train.eval_seed + static_cast<std::uint64_t>(seeds); ++seed) {
+    sim::Env env(c.env);
+    sim::Observation obs = env.reset(seed);
+    if (auto* oracle = dynamic_cast<OraclePolicy*>(&teacher)) oracle->attach(&env);
+    teacher.reset();
+    student.reset();
+    for (int k = 0; k < 200; ++k) {
+      teacher.sense(env.costmap());
+      const int a = teacher.act(obs);
+      agree += student.act(obs) == a;
+      ++states;
+      const sim::StepResult r = env.step(a);
+      obs = r.observation;
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  return states ? static_cast<double>(agree) / states : 0.0;
+}
+
+// A tiny network so trained picks the teacher's action on at least 90 % of held-out states
+// (those the teacher visits on 40 held-out seeds of level 0, the network seeing the same
+// observations; 92.4 % measured). With the hybrid preset as the teacher the same run reaches
+// 87 %: its start scan and tracker act on what the student does not see (the scan's progress,
+// the planned path).
 TEST(Trainer, StudentLearnsTheTeachersActions) {
   // The teacher: a controller file with every part off, so the straight-to-goal policy alone (a
   // function of the goal's bearing, which the student sees too).
@@ -410,38 +458,26 @@ TEST(Trainer, StudentLearnsTheTeachersActions) {
   const fs::path teacher_file = dir / "teacher.yaml";
   const ControllerConfig taught;
   std::ofstream(teacher_file) << taught.toYaml();
-  TrainConfig c = tinyConfig();
-  c.train.teacher = teacher_file.string();
-  c.train.total_env_steps = 6000;
-  c.train.teacher_steps = 6000;
-  c.train.eval_every = 0;
-  c.train.updates_per_step = 0.5;
-  c.agent.margin_weight = 1.0;
-  c.validate();
-  Trainer t(c, (dir / "run").string(), false);
-  std::atomic<bool> stop{false};
-  t.run(stop, {});
-  t.saveModel((dir / "student.bin").string());
-  ModelPolicy student = ModelPolicy::load((dir / "student.bin").string());
+  const TrainConfig c = tinyConfig();
+  ModelPolicy student = trainStudent(c, teacher_file.string(), dir, 0.5);
   auto teacher = buildStack(std::make_unique<GreedyGoalPolicy>(), taught, c.env, DwaConfig{});
-  int agree = 0, total = 0;
-  for (std::uint64_t seed = c.train.eval_seed; seed < c.train.eval_seed + 40; ++seed) {
-    sim::Env env(c.env);
-    sim::Observation obs = env.reset(seed);
-    teacher->reset();
-    student.reset();
-    for (int k = 0; k < 200; ++k) {
-      teacher->sense(env.costmap());
-      const int a = teacher->act(obs);
-      agree += student.act(obs) == a;
-      ++total;
-      const sim::StepResult r = env.step(a);
-      obs = r.observation;
-      if (r.terminated || r.truncated) break;
-    }
-  }
-  ASSERT_GT(total, 250);
-  EXPECT_GE(static_cast<double>(agree) / total, 0.9) << agree << " of " << total << " states";
+  int states = 0;
+  const double share = agreement(c, *teacher, student, 40, states);
+  ASSERT_GT(states, 250);
+  EXPECT_GE(share, 0.9) << states << " states";
+}
+
+// The oracle as the teacher: the same run, one update per step, matches its actions on at least
+// 90 % of held-out states (on 80 seeds: the oracle's episodes of level 0 are short).
+TEST(Trainer, StudentLearnsTheOraclesActions) {
+  const fs::path dir = freshDir("oracle_student");
+  const TrainConfig c = tinyConfig();
+  ModelPolicy student = trainStudent(c, "oracle", dir, 1.0);
+  OraclePolicy oracle;
+  int states = 0;
+  const double share = agreement(c, oracle, student, 80, states);
+  ASSERT_GT(states, 300);
+  EXPECT_GE(share, 0.9) << states << " states";
 }
 
 }  // namespace

@@ -23,9 +23,10 @@ const char* toString(Driver driver) {
   return "policy";
 }
 
-int GreedyGoalPolicy::act(const perception::Observation& observation) {
+int GreedyGoalPolicy::act(const perception::Observation& observation) { return actionToward(observation.state[1]); }
+
+int GreedyGoalPolicy::actionToward(double bearing) {
   using core::kPi;
-  const double bearing = observation.state[1];
   int iw = 0;
   double best = 1e9;
   for (std::size_t i = 0; i < perception::kAngularVelocities.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "drqn/nav/eval/evaluate.hpp"
 
+#include "drqn/nav/train/oracle.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -63,6 +65,7 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, Percepti
   sim::Observation obs = env.reset(seed);
   r.scenario = env.scenario();
   r.trajectory.push_back(env.pose());
+  if (auto* oracle = dynamic_cast<OraclePolicy*>(&policy)) oracle->attach(&env);
   policy.reset();
   if (auditor) auditor->reset();
   const int rows = env.costmap().rows(), cols = env.costmap().cols();

@@ -253,10 +253,12 @@ void TrainConfig::validate() const {
   if (t.teacher != "none") {
     if (isPpo()) bad("train.teacher", "a teacher needs algorithm dqn");
     if (waypoints.enabled) bad("train.teacher", "the student drives alone: waypoints must be off");
-    try {
-      ControllerConfig::load(t.teacher);
-    } catch (const std::exception& e) {
-      bad("train.teacher", e.what());
+    if (t.teacher != "oracle") {
+      try {
+        ControllerConfig::load(t.teacher);
+      } catch (const std::exception& e) {
+        bad("train.teacher", e.what());
+      }
     }
   }
   if (t.teacher_steps < 0) bad("train.teacher_steps", "must be >= 0");

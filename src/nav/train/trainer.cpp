@@ -6,6 +6,7 @@
 
 #include "drqn/nav/control/dwa.hpp"
 #include "drqn/nav/eval/plot.hpp"
+#include "drqn/nav/train/oracle.hpp"
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
 
@@ -69,9 +70,14 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
       slots_.back()->steering.emplace(waypointConfig(), config_.env.costmap);
       slots_.back()->steering->setTracker(config_.tracker);
     }
-    if (config_.train.teacher != "none")
+    if (config_.train.teacher == "oracle") {
+      auto oracle = std::make_unique<OraclePolicy>();
+      oracle->attach(&slots_.back()->env);
+      slots_.back()->teacher = std::move(oracle);
+    } else if (config_.train.teacher != "none") {
       slots_.back()->teacher = buildStack(std::make_unique<GreedyGoalPolicy>(),
                                           ControllerConfig::load(config_.train.teacher), config_.env, DwaConfig{});
+    }
   }
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;

@@ -58,6 +58,8 @@ class Policy {
 /// within 45°, else 0 (turn in place). Blind to obstacles: a measure of scenario difficulty.
 class GreedyGoalPolicy : public Policy {
  public:
+  /// The action of that rule for a target at `bearing_rad` (counter-clockwise from the heading).
+  static int actionToward(double bearing_rad);
   void reset() override {}
   int act(const perception::Observation& observation) override;
   std::unique_ptr<Policy> clone() const override { return std::make_unique<GreedyGoalPolicy>(*this); }

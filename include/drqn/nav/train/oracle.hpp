@@ -1,0 +1,73 @@
+/// @file oracle.hpp  The oracle teacher (`train.teacher: oracle`, `drqn-eval --policy oracle`):
+/// a planner on the simulator's ground-truth map. It sees every obstacle of the room, seen by
+/// the camera or not, so it teaches moves the student may not be able to infer; it is the
+/// upper bound of what a teacher can show.
+#pragma once
+
+#include "drqn/nav/control/policy.hpp"
+#include "drqn/sim/env.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace drqn::nav {
+
+/// Parameters of the oracle (the defaults are the teacher's).
+struct OracleConfig {
+  double cell_m = 0.05;            ///< resolution of the ground-truth grid
+  double margin_m = 0.02;          ///< a pose with less clearance than this counts as blocked
+  double soft_m = 0.40;            ///< clearance below which a cell costs more to cross
+  double clearance_weight = 4.0;   ///< extra cost per metre at zero clearance (quadratic in soft_m - clearance)
+  double lookahead_m = 1.0;        ///< the pursued point lies this far down the field's descent
+  double horizon_s = 0.6;          ///< an action is held this long and must stay clear
+  double heading_weight = 0.15;    ///< fallback: cost per radian between end heading and descent, m
+  void validate() const;           ///< throws Error naming the field
+};
+
+/// Cost-to-go on the ground truth: a Dijkstra field from the goal over a grid of the arena whose
+/// cells cost more near obstacles (every primitive overlapping the robot's height, the walls
+/// included; obstacles taken where they stand at the episode's start). Each step it pursues the
+/// point lookahead_m down the field's steepest descent with the straight-to-goal rule
+/// (GreedyGoalPolicy::actionToward), or of points a half and a quarter as far when that action,
+/// held for horizon_s, would come closer than margin_m to an obstacle. When none is clear, it takes the clear action that ends lowest on the field plus
+/// heading_weight times the angle between its end heading and the field's descent there.
+class OraclePolicy : public Policy {
+ public:
+  explicit OraclePolicy(const OracleConfig& config = {});
+
+  /// The environment whose ground truth it reads; it must outlive the policy's use. reset()
+  /// builds the field of its current episode, act() reads its pose.
+  void attach(const sim::Env* env) { env_ = env; }
+  void reset() override;
+  /// The action for the attached environment's pose (the observation is not read). Throws
+  /// Error when no environment is attached.
+  int act(const perception::Observation& observation) override;
+  std::unique_ptr<Policy> clone() const override;
+  std::string name() const override { return "oracle"; }
+
+  /// Cost-to-go from (x, y) (world frame, m), bilinear between cell centres; +inf off the grid
+  /// or on a blocked cell. Valid after reset().
+  double costToGo(double x_m, double y_m) const;
+  /// Clearance of the robot's boundary at (x, y) (nearest cell), m; negative: a collision.
+  double clearanceAt(double x_m, double y_m) const;
+
+ private:
+  double fieldAt(double x, double y) const;  // costToGo with blocked cells at a large finite value
+  double descentBearing(double x, double y) const;
+  std::array<double, 2> lookaheadPoint(double x, double y, double length_m) const;
+  // The lowest clearance along `action` held for horizon_s from `pose`; its end pose into `end`.
+  double pathClearance(const core::Pose2D& pose, int action, core::Pose2D* end) const;
+
+  OracleConfig config_;
+  const sim::Env* env_ = nullptr;
+  int nx_ = 0, ny_ = 0;
+  double x0_ = 0.0, y0_ = 0.0;    // the grid's lower-left corner
+  double block_value_ = 0.0;      // what fieldAt gives a blocked cell
+  std::vector<float> clearance_;  // per cell, m
+  std::vector<double> field_;     // per cell, m of weighted path; inf: blocked or unreachable
+};
+
+}  // namespace drqn::nav

@@ -1,0 +1,256 @@
+/// @file oracle.cpp  OraclePolicy: a Dijkstra field on the ground-truth grid, followed by the
+/// action whose held path stays clear and ends lowest.
+#include "drqn/nav/train/oracle.hpp"
+
+#include "drqn/core/math.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace drqn::nav {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+void OracleConfig::validate() const {
+  auto positive = [](double v, const char* key) {
+    if (!std::isfinite(v) || v <= 0) throw Error(std::string("oracle: ") + key + " must be > 0");
+  };
+  auto nonnegative = [](double v, const char* key) {
+    if (!std::isfinite(v) || v < 0) throw Error(std::string("oracle: ") + key + " must be >= 0");
+  };
+  positive(cell_m, "cell");
+  nonnegative(margin_m, "margin");
+  positive(soft_m, "soft");
+  nonnegative(clearance_weight, "clearance_weight");
+  positive(horizon_s, "horizon");
+  nonnegative(heading_weight, "heading_weight");
+}
+
+OraclePolicy::OraclePolicy(const OracleConfig& config) : config_(config) { config_.validate(); }
+
+std::unique_ptr<Policy> OraclePolicy::clone() const {
+  auto copy = std::make_unique<OraclePolicy>(config_);
+  copy->env_ = env_;
+  return copy;
+}
+
+void OraclePolicy::reset() {
+  if (!env_) throw Error("oracle: no environment attached");
+  const sim::Scenario& s = env_->scenario();
+  const perception::RobotBody& body = env_->config().robot.body;
+  const double cell = config_.cell_m;
+  x0_ = -0.5 * s.arena.size_x_m;
+  y0_ = -0.5 * s.arena.size_y_m;
+  nx_ = std::max(1, static_cast<int>(std::ceil(s.arena.size_x_m / cell)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(s.arena.size_y_m / cell)));
+  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  auto cx = [&](int i) { return x0_ + (i + 0.5) * cell; };
+  auto cy = [&](int j) { return y0_ + (j + 0.5) * cell; };
+
+  // Clearance of the robot's boundary at each cell centre, beyond soft_m only as far as needed.
+  const double far = config_.soft_m + cell;
+  clearance_.assign(n, static_cast<float>(far));
+  for (const sim::Primitive& p : env_->world().primitives()) {
+    if (p.z_min_m >= body.height_m || p.z_max_m <= 0.0) continue;
+    const auto b = p.footprintBounds();
+    const double reach = body.radius_m + far;
+    const int i0 = std::max(0, static_cast<int>(std::floor((b[0] - reach - x0_) / cell)));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(std::ceil((b[2] + reach - x0_) / cell)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((b[1] - reach - y0_) / cell)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::ceil((b[3] + reach - y0_) / cell)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        float& c = clearance_[static_cast<std::size_t>(j) * nx_ + i];
+        c = std::min(c, static_cast<float>(p.footprintDistance(cx(i), cy(j)) - body.radius_m));
+      }
+    }
+  }
+
+  // Dijkstra from the cells around the goal; a cell costs (1 + penalty) per metre, the penalty
+  // growing quadratically as its clearance falls below soft_m.
+  std::vector<float> penalty(n, 0.f);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double short_by = std::max(0.0, config_.soft_m - clearance_[k]) / config_.soft_m;
+    penalty[k] = static_cast<float>(config_.clearance_weight * short_by * short_by);
+  }
+  field_.assign(n, kInf);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const double gx = s.goal_x_m, gy = s.goal_y_m;
+  const int gi = std::clamp(static_cast<int>(std::floor((gx - x0_) / cell)), 0, nx_ - 1);
+  const int gj = std::clamp(static_cast<int>(std::floor((gy - y0_) / cell)), 0, ny_ - 1);
+  for (int j = std::max(0, gj - 1); j <= std::min(ny_ - 1, gj + 1); ++j) {
+    for (int i = std::max(0, gi - 1); i <= std::min(nx_ - 1, gi + 1); ++i) {
+      const int k = j * nx_ + i;
+      field_[static_cast<std::size_t>(k)] = std::hypot(cx(i) - gx, cy(j) - gy);
+      open.push({field_[static_cast<std::size_t>(k)], k});
+    }
+  }
+  static const int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static const int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const double diag = cell * std::sqrt(2.0);
+  while (!open.empty()) {
+    const auto [d, k] = open.top();
+    open.pop();
+    if (d > field_[static_cast<std::size_t>(k)]) continue;
+    const int i = k % nx_, j = k / nx_;
+    for (int m = 0; m < 8; ++m) {
+      const int ii = i + kDi[m], jj = j + kDj[m];
+      if (ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
+      const int q = jj * nx_ + ii;
+      if (clearance_[static_cast<std::size_t>(q)] < config_.margin_m) continue;
+      const double step = (m < 4 ? cell : diag) *
+                          (1.0 + 0.5 * (penalty[static_cast<std::size_t>(k)] + penalty[static_cast<std::size_t>(q)]));
+      if (d + step < field_[static_cast<std::size_t>(q)]) {
+        field_[static_cast<std::size_t>(q)] = d + step;
+        open.push({d + step, q});
+      }
+    }
+  }
+  double top = 0.0;
+  for (double v : field_)
+    if (std::isfinite(v)) top = std::max(top, v);
+  block_value_ = top + 10.0;
+}
+
+double OraclePolicy::clearanceAt(double x, double y) const {
+  const int i = static_cast<int>(std::floor((x - x0_) / config_.cell_m));
+  const int j = static_cast<int>(std::floor((y - y0_) / config_.cell_m));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1.0;
+  return clearance_[static_cast<std::size_t>(j) * nx_ + i];
+}
+
+double OraclePolicy::fieldAt(double x, double y) const {
+  const double u = (x - x0_) / config_.cell_m - 0.5, v = (y - y0_) / config_.cell_m - 0.5;
+  const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(std::floor(v));
+  const double fu = u - i, fv = v - j;
+  auto at = [&](int ii, int jj) {
+    ii = std::clamp(ii, 0, nx_ - 1);
+    jj = std::clamp(jj, 0, ny_ - 1);
+    const double f = field_[static_cast<std::size_t>(jj) * nx_ + ii];
+    return std::isfinite(f) ? f : block_value_;
+  };
+  if (x < x0_ || y < y0_ || x > x0_ + nx_ * config_.cell_m || y > y0_ + ny_ * config_.cell_m) return block_value_;
+  return (1 - fu) * (1 - fv) * at(i, j) + fu * (1 - fv) * at(i + 1, j) + (1 - fu) * fv * at(i, j + 1) +
+         fu * fv * at(i + 1, j + 1);
+}
+
+double OraclePolicy::costToGo(double x, double y) const {
+  const int i = static_cast<int>(std::floor((x - x0_) / config_.cell_m));
+  const int j = static_cast<int>(std::floor((y - y0_) / config_.cell_m));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_ || !std::isfinite(field_[static_cast<std::size_t>(j) * nx_ + i]))
+    return kInf;
+  return fieldAt(x, y);
+}
+
+double OraclePolicy::descentBearing(double x, double y) const {
+  const sim::Scenario& s = env_->scenario();
+  constexpr double kRadius = 0.25;
+  if (std::hypot(s.goal_x_m - x, s.goal_y_m - y) <= kRadius) return std::atan2(s.goal_y_m - y, s.goal_x_m - x);
+  double best = kInf, bearing = std::atan2(s.goal_y_m - y, s.goal_x_m - x);
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2.0 * core::kPi * k / 16.0;
+    const double f = fieldAt(x + kRadius * std::cos(a), y + kRadius * std::sin(a));
+    if (f < best) {
+      best = f;
+      bearing = a;
+    }
+  }
+  return bearing;
+}
+
+std::array<double, 2> OraclePolicy::lookaheadPoint(double x, double y, double length_m) const {
+  const sim::Scenario& s = env_->scenario();
+  const double cell = config_.cell_m;
+  auto fieldOf = [&](int i, int j) { return field_[static_cast<std::size_t>(j) * nx_ + i]; };
+  int i = std::clamp(static_cast<int>(std::floor((x - x0_) / cell)), 0, nx_ - 1);
+  int j = std::clamp(static_cast<int>(std::floor((y - y0_) / cell)), 0, ny_ - 1);
+  if (!std::isfinite(fieldOf(i, j))) {  // on a blocked cell: start from the lowest cell nearby
+    double best = kInf;
+    int bi = i, bj = j;
+    for (int dj = -3; dj <= 3; ++dj) {
+      for (int di = -3; di <= 3; ++di) {
+        const int ii = i + di, jj = j + dj;
+        if (ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_ || !(fieldOf(ii, jj) < best)) continue;
+        best = fieldOf(ii, jj), bi = ii, bj = jj;
+      }
+    }
+    if (!std::isfinite(best)) return {s.goal_x_m, s.goal_y_m};
+    i = bi, j = bj;
+  }
+  // Steepest descent, cell to lowest neighbour, for length_m of path.
+  double walked = 0.0;
+  while (walked < length_m) {
+    if (fieldOf(i, j) <= 2.0 * cell) return {s.goal_x_m, s.goal_y_m};
+    double best = fieldOf(i, j);
+    int bi = -1, bj = -1;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int ii = i + di, jj = j + dj;
+        if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_ || !(fieldOf(ii, jj) < best)) continue;
+        best = fieldOf(ii, jj), bi = ii, bj = jj;
+      }
+    }
+    if (bi < 0) break;
+    walked += cell * ((bi != i && bj != j) ? std::sqrt(2.0) : 1.0);
+    i = bi, j = bj;
+  }
+  return {x0_ + (i + 0.5) * cell, y0_ + (j + 0.5) * cell};
+}
+
+double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::Pose2D* end) const {
+  constexpr double kDt = 0.05;
+  const int samples = std::max(1, static_cast<int>(std::ceil(config_.horizon_s / kDt)));
+  const perception::Velocity vel = perception::actionVelocity(action);
+  double lowest = kInf;
+  core::Pose2D at = pose;
+  for (int k = 1; k <= samples; ++k) {
+    at = perception::integrateUnicycle(pose, vel, config_.horizon_s * k / samples);
+    lowest = std::min(lowest, clearanceAt(at.x_m, at.y_m));
+  }
+  if (end) *end = at;
+  return lowest;
+}
+
+int OraclePolicy::act(const perception::Observation& observation) {
+  (void)observation;
+  if (!env_) throw Error("oracle: no environment attached");
+  if (field_.empty()) reset();
+  const core::Pose2D pose = env_->pose();
+  const double need = std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
+  // Pursuit of the point lookahead_m down the field by the straight-to-goal rule; where its path
+  // is not clear, of a point a half and a quarter as far (closer to the path round a corner).
+  for (const double share : {1.0, 0.5, 0.25}) {
+    const auto target = lookaheadPoint(pose.x_m, pose.y_m, share * config_.lookahead_m);
+    const int pursuit = GreedyGoalPolicy::actionToward(
+        core::wrapAngle(std::atan2(target[1] - pose.y_m, target[0] - pose.x_m) - pose.yaw_rad));
+    if (pathClearance(pose, pursuit, nullptr) >= need) return pursuit;
+  }
+  // Its path is not clear: the clear action that ends lowest on the field, facing its descent.
+  int best = -1, safest = 0;
+  double best_score = kInf, safest_clear = -kInf;
+  for (int a = 0; a < perception::kNumActions; ++a) {
+    core::Pose2D end;
+    const double lowest = pathClearance(pose, a, &end);
+    if (lowest > safest_clear) {
+      safest_clear = lowest;
+      safest = a;
+    }
+    if (lowest < need) continue;
+    const double error = std::fabs(core::wrapAngle(descentBearing(end.x_m, end.y_m) - end.yaw_rad));
+    const double score = fieldAt(end.x_m, end.y_m) + config_.heading_weight * error;
+    if (score < best_score) {
+      best_score = score;
+      best = a;
+    }
+  }
+  return best >= 0 ? best : safest;
+}
+
+}  // namespace drqn::nav
