@@ -41,6 +41,7 @@ heldout_rows=(
   "heldout-drqn-none|DRQN alone (\`drqn.bin\`, none)|--model data/models/drqn.bin --controller none"
   "heldout-greedy-hybrid|classical stack (\`--policy greedy --controller hybrid\`)|--policy greedy --controller hybrid"
   "heldout-drqn-2h-hybrid|DRQN in the stack (\`drqn-2h.bin\`, hybrid)|--model data/models/drqn-2h.bin --controller hybrid"
+  "heldout-oracle-none|oracle on the ground truth (\`--policy oracle\`)|--policy oracle --controller none"
 )
 
 # name | what the row is | drqn-eval arguments
@@ -50,6 +51,7 @@ rows=(
   "drqn-hybrid|DRQN in the hybrid stack (\`drqn.bin\`, \`--controller hybrid\`)|--model data/models/drqn.bin --controller hybrid"
   "greedy-hybrid|straight-to-goal in the hybrid stack (\`--policy greedy --controller hybrid\`)|--policy greedy --controller hybrid"
   "greedy-none|straight-to-goal alone (\`--policy greedy --controller none\`)|--policy greedy --controller none"
+  "oracle-none|the oracle teacher alone, on the simulator's ground truth (\`--policy oracle --controller none\`)|--policy oracle --controller none"
 )
 
 if ((!render_only)); then
