@@ -69,8 +69,9 @@ int main(int argc, char** argv) {
                  "metadata records; none for the built-in policies)")
       ->capture_default_str();
   app.add_option("--set", assignments,
-                 "override one key: a controller key (planner.inflation=0.25) or, with env., an environment "
-                 "key (env.camera.mount.pitch=10, env.pipeline.rescue_neighbors=0, env.noise.enabled=false); "
+                 "override one key: a controller key (planner.inflation=0.25), with env. an environment "
+                 "key (env.camera.mount.pitch=10, env.pipeline.rescue_neighbors=0, env.noise.enabled=false), "
+                 "with oracle. a key of --policy oracle (oracle.unseen_margin=0.25); "
                  "repeatable")
       ->take_all();
   app.add_option("--dwa-config", dwa_config_path,
@@ -126,13 +127,17 @@ int main(int argc, char** argv) {
     }
     // The controller's and the environment's overrides.
     std::vector<std::string> controller_sets;
-    YAML::Node env_sets(YAML::NodeType::Map);
+    YAML::Node env_sets(YAML::NodeType::Map), oracle_sets(YAML::NodeType::Map);
     for (const auto& a : assignments) {
-      if (a.rfind("env.", 0) == 0) {
+      const bool env_key = a.rfind("env.", 0) == 0, oracle_key = a.rfind("oracle.", 0) == 0;
+      if (env_key || oracle_key) {
+        const std::string prefix = env_key ? "env." : "oracle.";
         const std::size_t eq = a.find('=');
-        if (eq == std::string::npos) throw nav::Error("--set '" + a + "': expected env.key=value");
+        if (eq == std::string::npos) throw nav::Error("--set '" + a + "': expected " + prefix + "key=value");
+        if (oracle_key && policy_name != "oracle") throw nav::Error("--set " + a + ": oracle keys need --policy oracle");
         try {
-          core::keys::assign(env_sets, a.substr(4, eq - 4), a.substr(eq + 1));
+          core::keys::assign(env_key ? env_sets : oracle_sets, a.substr(prefix.size(), eq - prefix.size()),
+                             a.substr(eq + 1));
         } catch (const core::keys::KeyError& e) {
           throw nav::Error("--set " + a + ": " + e.what());
         }
@@ -192,7 +197,7 @@ int main(int argc, char** argv) {
     if (controller.shield.enabled && policy_name != "model") throw nav::Error("controller shield.enabled needs --policy model");
     if (!policy) {
       if (policy_name == "greedy") policy = std::make_unique<nav::GreedyGoalPolicy>();
-      else if (policy_name == "oracle") policy = std::make_unique<nav::OraclePolicy>();
+      else if (policy_name == "oracle") policy = std::make_unique<nav::OraclePolicy>(nav::OracleConfig::fromYaml(oracle_sets));
       else policy = std::make_unique<nav::DwaPolicy>(dwa, base.costmap);
     }
     if (policy_name == "oracle" && controller.any())

@@ -3,8 +3,11 @@
 #include "drqn/nav/eval/evaluate.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace drqn::nav {
 namespace {
@@ -85,6 +88,75 @@ TEST(Oracle, FieldGoesThroughTheGap) {
     }
   }
   EXPECT_TRUE(success);
+}
+
+// A post beside the way, out of the camera's view at the start (36 degrees off the heading,
+// 0.56 m away: outside the 57 degree frustum and nearer than its 0.8 m range): the all-seeing
+// oracle drives past it as close as the field allows; with unseen_margin 0.25 the held paths
+// keep 0.25 m from the post's edge cells (their centres lie within half a cell, 0.025 m, of
+// the post) while the costmap does not show it.
+double closestApproach(const OracleConfig& config, bool* reached) {
+  sim::Scenario s = emptyRoom();
+  sim::ObstacleSpec post;
+  post.type = sim::ObstacleType::Box;
+  post.x_m = -1.5;
+  post.y_m = 0.38;
+  post.size_x_m = 0.1;
+  post.size_y_m = 0.1;
+  post.height_m = 1.0;
+  s.obstacles.push_back(post);
+  sim::Env env;
+  sim::Observation obs = env.reset(s, 1);
+  OraclePolicy oracle(config);
+  oracle.attach(&env);
+  oracle.reset();
+  auto clearance = [&] {  // robot boundary to the post's footprint
+    const core::Pose2D p = env.pose();
+    const double dx = std::max(std::fabs(p.x_m - post.x_m) - 0.05, 0.0);
+    const double dy = std::max(std::fabs(p.y_m - post.y_m) - 0.05, 0.0);
+    return std::hypot(dx, dy) - env.config().robot.body.radius_m;
+  };
+  double closest = clearance();
+  *reached = false;
+  for (int k = 0; k < 400; ++k) {
+    const sim::StepResult r = env.step(oracle.act(obs));
+    obs = r.observation;
+    closest = std::min(closest, clearance());
+    if (r.terminated || r.truncated) {
+      *reached = r.info.success;
+      break;
+    }
+  }
+  return closest;
+}
+
+TEST(Oracle, KeepsAWiderBerthFromWhatTheCostmapDoesNotShow) {
+  bool reached = false;
+  const double all_seeing = closestApproach(OracleConfig{}, &reached);
+  EXPECT_TRUE(reached);
+  EXPECT_NEAR(all_seeing, 0.08, 0.005);  // straight on: 0.38 - 0.05 - 0.25
+  OracleConfig wary;
+  wary.unseen_margin_m = 0.25;
+  const double student_view = closestApproach(wary, &reached);
+  EXPECT_TRUE(reached);
+  EXPECT_GE(student_view, 0.25 - 0.025 - 1e-9);
+}
+
+TEST(Oracle, KeysReadAndRefuseBadValues) {
+  const OracleConfig c = OracleConfig::fromYaml(YAML::Load("{unseen_margin: 0.3, margin: 0.05}"));
+  EXPECT_EQ(c.unseen_margin_m, 0.3);
+  EXPECT_EQ(c.margin_m, 0.05);
+  EXPECT_EQ(c.soft_m, OracleConfig{}.soft_m);
+  auto message = [](const char* yaml) {
+    try {
+      OracleConfig::fromYaml(YAML::Load(yaml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{unseen: 0.3}").find("oracle: unknown key 'unseen'"), std::string::npos);
+  EXPECT_NE(message("{unseen_margin: -1}").find("unseen_margin"), std::string::npos);
 }
 
 // The teacher's quality on seeds 1000-1007 of each family (tuning seeds): it reaches the goal in

@@ -402,6 +402,12 @@ TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   EXPECT_EQ(TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle}}")).toYaml()).train.teacher,
             "oracle");
   EXPECT_NE(message("{algorithm: ppo, train: {teacher: oracle}}").find("needs algorithm dqn"), std::string::npos);
+  // The oracle's keys: only with the oracle teacher, written back with it.
+  EXPECT_NE(message("{oracle: {unseen_margin: 0.3}}").find("need train.teacher: oracle"), std::string::npos);
+  EXPECT_NE(message("{train: {teacher: oracle}, oracle: {unseen: 0.3}}").find("oracle: unknown key 'unseen'"), std::string::npos);
+  const TrainConfig wary =
+      TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle}, oracle: {unseen_margin: 0.3}}")).toYaml());
+  EXPECT_EQ(wary.oracle.unseen_margin_m, 0.3);
 }
 
 // Trains the tiny network for 6 000 steps on level 0 with `teacher` driving at first (its share

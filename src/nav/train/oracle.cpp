@@ -2,7 +2,9 @@
 /// action whose held path stays clear and ends lowest.
 #include "drqn/nav/train/oracle.hpp"
 
+#include "drqn/core/keys.hpp"
 #include "drqn/core/math.hpp"
+#include "drqn/costmap/costmap.hpp"
 
 #include <algorithm>
 #include <array>
@@ -30,6 +32,11 @@ void OracleConfig::validate() const {
   nonnegative(clearance_weight, "clearance_weight");
   positive(horizon_s, "horizon");
   nonnegative(heading_weight, "heading_weight");
+  nonnegative(unseen_margin_m, "unseen_margin");
+}
+
+OracleConfig OracleConfig::fromYaml(const YAML::Node& node) {
+  return core::keys::readAs<Error, OracleConfig>(node, "oracle");
 }
 
 OraclePolicy::OraclePolicy(const OracleConfig& config) : config_(config) { config_.validate(); }
@@ -71,6 +78,21 @@ void OraclePolicy::reset() {
       }
     }
   }
+
+  // Edge cells: inside a footprint (within half a cell of it) with a neighbour outside.
+  const float inside = static_cast<float>(0.5 * cell - body.radius_m);
+  edge_.assign(n, 0);
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      if (clearance_[static_cast<std::size_t>(j) * nx_ + i] > inside) continue;
+      for (int m = 0; m < 4 && !edge_[static_cast<std::size_t>(j) * nx_ + i]; ++m) {
+        const int ii = i + (m == 0) - (m == 1), jj = j + (m == 2) - (m == 3);
+        if (ii >= 0 && jj >= 0 && ii < nx_ && jj < ny_ && clearance_[static_cast<std::size_t>(jj) * nx_ + ii] > inside)
+          edge_[static_cast<std::size_t>(j) * nx_ + i] = 1;
+      }
+    }
+  }
+  unseen_.clear();
 
   // Dijkstra from the cells around the goal; a cell costs (1 + penalty) per metre, the penalty
   // growing quadratically as its clearance falls below soft_m.
@@ -204,17 +226,51 @@ std::array<double, 2> OraclePolicy::lookaheadPoint(double x, double y, double le
   return {x0_ + (i + 0.5) * cell, y0_ + (j + 0.5) * cell};
 }
 
-double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::Pose2D* end) const {
+void OraclePolicy::collectUnseen(const core::Pose2D& pose) {
+  unseen_.clear();
+  const double radius = env_->config().robot.body.radius_m;
+  const double reach = radius + config_.unseen_margin_m + perception::kLinearVelocities.back() * config_.horizon_s +
+                       config_.cell_m;
+  const costmap::LocalCostmap& map = env_->costmap();
+  const core::Pose2D at = map.pose();  // the costmap is egocentric at the pose it was sensed from
+  const double c = std::cos(at.yaw_rad), s = std::sin(at.yaw_rad);
+  const double cell = config_.cell_m;
+  const int i0 = std::max(0, static_cast<int>(std::floor((pose.x_m - reach - x0_) / cell)));
+  const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((pose.x_m + reach - x0_) / cell)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((pose.y_m - reach - y0_) / cell)));
+  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((pose.y_m + reach - y0_) / cell)));
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      if (!edge_[static_cast<std::size_t>(j) * nx_ + i]) continue;
+      const double x = x0_ + (i + 0.5) * cell, y = y0_ + (j + 0.5) * cell;
+      if (std::hypot(x - pose.x_m, y - pose.y_m) > reach) continue;
+      const double dx = x - at.x_m, dy = y - at.y_m;
+      int row = 0, col = 0;
+      const bool inside = map.hasPose() && map.cellOf(c * dx + s * dy, -s * dx + c * dy, row, col);
+      if (!inside || map.at(row, col) != costmap::OBSTACLE) unseen_.push_back({x, y});
+    }
+  }
+}
+
+double OraclePolicy::unseenClearance(double x, double y) const {
+  double nearest = kInf;
+  for (const auto& p : unseen_) nearest = std::min(nearest, std::hypot(p[0] - x, p[1] - y));
+  return nearest - env_->config().robot.body.radius_m;
+}
+
+double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::Pose2D* end, double* unseen) const {
   constexpr double kDt = 0.05;
   const int samples = std::max(1, static_cast<int>(std::ceil(config_.horizon_s / kDt)));
   const perception::Velocity vel = perception::actionVelocity(action);
-  double lowest = kInf;
+  double lowest = kInf, lowest_unseen = kInf;
   core::Pose2D at = pose;
   for (int k = 1; k <= samples; ++k) {
     at = perception::integrateUnicycle(pose, vel, config_.horizon_s * k / samples);
     lowest = std::min(lowest, clearanceAt(at.x_m, at.y_m));
+    if (unseen && !unseen_.empty()) lowest_unseen = std::min(lowest_unseen, unseenClearance(at.x_m, at.y_m));
   }
   if (end) *end = at;
+  if (unseen) *unseen = lowest_unseen;
   return lowest;
 }
 
@@ -224,25 +280,36 @@ int OraclePolicy::act(const perception::Observation& observation) {
   if (field_.empty()) reset();
   const core::Pose2D pose = env_->pose();
   const double need = std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
+  // The wider berth from unshown obstacles, relaxed to what the robot has now (so that some
+  // motion that does not come nearer stays allowed).
+  double need_unseen = -kInf;
+  if (config_.unseen_margin_m > 0) {
+    collectUnseen(pose);
+    need_unseen = std::min(config_.unseen_margin_m, unseenClearance(pose.x_m, pose.y_m) - 1e-3);
+  }
+  double unseen_value = 0.0;
+  double* unseen_out = config_.unseen_margin_m > 0 ? &unseen_value : nullptr;
   // Pursuit of the point lookahead_m down the field by the straight-to-goal rule; where its path
   // is not clear, of a point a half and a quarter as far (closer to the path round a corner).
   for (const double share : {1.0, 0.5, 0.25}) {
     const auto target = lookaheadPoint(pose.x_m, pose.y_m, share * config_.lookahead_m);
     const int pursuit = GreedyGoalPolicy::actionToward(
         core::wrapAngle(std::atan2(target[1] - pose.y_m, target[0] - pose.x_m) - pose.yaw_rad));
-    if (pathClearance(pose, pursuit, nullptr) >= need) return pursuit;
+    if (pathClearance(pose, pursuit, nullptr, unseen_out) >= need && (!unseen_out || *unseen_out >= need_unseen))
+      return pursuit;
   }
   // Its path is not clear: the clear action that ends lowest on the field, facing its descent.
   int best = -1, safest = 0;
   double best_score = kInf, safest_clear = -kInf;
   for (int a = 0; a < perception::kNumActions; ++a) {
     core::Pose2D end;
-    const double lowest = pathClearance(pose, a, &end);
-    if (lowest > safest_clear) {
-      safest_clear = lowest;
+    const double lowest = pathClearance(pose, a, &end, unseen_out);
+    const double slack = std::min(lowest - need, unseen_out ? *unseen_out - need_unseen : kInf);
+    if (slack > safest_clear) {
+      safest_clear = slack;
       safest = a;
     }
-    if (lowest < need) continue;
+    if (slack < 0) continue;
     const double error = std::fabs(core::wrapAngle(descentBearing(end.x_m, end.y_m) - end.yaw_rad));
     const double score = fieldAt(end.x_m, end.y_m) + config_.heading_weight * error;
     if (score < best_score) {

@@ -298,7 +298,7 @@ void TrainConfig::validate() const {
 
 TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& base_dir) {
   TrainConfig c;
-  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "waypoints", "tracker", "env"});
+  checkKeys(root, "", {"seed", "algorithm", "network", "architecture", "agent", "ppo", "train", "curriculum", "shield", "waypoints", "tracker", "oracle", "env"});
   read(root, "", "seed", c.seed);
   read(root, "", "algorithm", c.algorithm);
   if (c.algorithm != "dqn" && c.algorithm != "ppo") bad("algorithm", "'" + c.algorithm + "' is neither dqn nor ppo");
@@ -365,6 +365,8 @@ TrainConfig TrainConfig::fromYaml(const YAML::Node& root, const std::string& bas
   if (c.shield.enabled && c.algorithm == "ppo") throw Error("shield.enabled: the shield needs algorithm dqn (Q-values)");
   c.waypoints = readPart<WaypointConfig>(root, "waypoints");
   c.tracker = readPart<TrackerConfig>(root, "tracker");
+  c.oracle = readPart<OracleConfig>(root, "oracle");
+  if (root["oracle"] && c.train.teacher != "oracle") throw Error("oracle: the oracle's settings need train.teacher: oracle");
   if (c.waypoints.fine)
     throw Error("waypoints.fine: training steers on the observations' own maps; fine is for drqn-eval and the navigator");
   if (c.tracker.enabled && !c.waypoints.enabled)
@@ -420,6 +422,7 @@ YAML::Node TrainConfig::toYaml() const {
   root["shield"] = core::keys::write(shield);
   root["waypoints"] = core::keys::write(waypoints);
   root["tracker"] = core::keys::write(tracker);
+  if (train.teacher == "oracle") root["oracle"] = core::keys::write(oracle);
   root["env"] = env_node;
   return root;
 }

@@ -71,7 +71,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
       slots_.back()->steering->setTracker(config_.tracker);
     }
     if (config_.train.teacher == "oracle") {
-      auto oracle = std::make_unique<OraclePolicy>();
+      auto oracle = std::make_unique<OraclePolicy>(config_.oracle);
       oracle->attach(&slots_.back()->env);
       slots_.back()->teacher = std::move(oracle);
     } else if (config_.train.teacher != "none") {

@@ -1,7 +1,9 @@
 /// @file oracle.hpp  The oracle teacher (`train.teacher: oracle`, `drqn-eval --policy oracle`):
 /// a planner on the simulator's ground-truth map. It sees every obstacle of the room, seen by
 /// the camera or not, so it teaches moves the student may not be able to infer; it is the
-/// upper bound of what a teacher can show.
+/// upper bound of what a teacher can show. With `unseen_margin` it keeps a wider berth from
+/// the obstacles the student's costmap does not show, so its moves are ones the student could
+/// have chosen.
 #pragma once
 
 #include "drqn/nav/control/policy.hpp"
@@ -12,6 +14,10 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace YAML {
+class Node;
+}
 
 namespace drqn::nav {
 
@@ -24,7 +30,25 @@ struct OracleConfig {
   double lookahead_m = 1.0;        ///< the pursued point lies this far down the field's descent
   double horizon_s = 0.6;          ///< an action is held this long and must stay clear
   double heading_weight = 0.15;    ///< fallback: cost per radian between end heading and descent, m
+  /// Clearance an action's held path must keep from the edges of true obstacles that the
+  /// student's costmap does not show as OBSTACLE (unknown, or missed), m; 0: all obstacles alike.
+  double unseen_margin_m = 0.0;
   void validate() const;           ///< throws Error naming the field
+  /// The keys of `oracle:` in a training config and of `drqn-eval --set oracle.KEY=V`; absent
+  /// keys keep their defaults; unknown keys and bad values throw Error naming them.
+  static OracleConfig fromYaml(const YAML::Node& node);
+  /// The key table (core/keys.hpp).
+  template <class V>
+  static void visitKeys(OracleConfig& c, V& v) {
+    v("cell", c.cell_m, "m", "resolution of the ground-truth grid");
+    v("margin", c.margin_m, "m", "clearance an action's held path must keep from every obstacle");
+    v("soft", c.soft_m, "m", "clearance below which a cell costs more to cross");
+    v("clearance_weight", c.clearance_weight, "", "extra cost per metre at zero clearance");
+    v("lookahead", c.lookahead_m, "m", "distance of the pursued point down the field");
+    v("horizon", c.horizon_s, "s", "how long an action is held in the clearance check");
+    v("heading_weight", c.heading_weight, "m/rad", "fallback: cost of the end heading's error");
+    v("unseen_margin", c.unseen_margin_m, "m", "clearance kept from obstacles the costmap does not show");
+  }
 };
 
 /// Cost-to-go on the ground truth: a Dijkstra field from the goal over a grid of the arena whose
@@ -58,8 +82,12 @@ class OraclePolicy : public Policy {
   double fieldAt(double x, double y) const;  // costToGo with blocked cells at a large finite value
   double descentBearing(double x, double y) const;
   std::array<double, 2> lookaheadPoint(double x, double y, double length_m) const;
-  // The lowest clearance along `action` held for horizon_s from `pose`; its end pose into `end`.
-  double pathClearance(const core::Pose2D& pose, int action, core::Pose2D* end) const;
+  // The lowest clearance along `action` held for horizon_s from `pose`; its end pose into `end`
+  // and the lowest clearance from the unshown obstacle edges into `unseen` (when not null).
+  double pathClearance(const core::Pose2D& pose, int action, core::Pose2D* end, double* unseen = nullptr) const;
+  // Collects into unseen_ the obstacle edge cells near `pose` the costmap does not show.
+  void collectUnseen(const core::Pose2D& pose);
+  double unseenClearance(double x_m, double y_m) const;
 
   OracleConfig config_;
   const sim::Env* env_ = nullptr;
@@ -67,6 +95,8 @@ class OraclePolicy : public Policy {
   double x0_ = 0.0, y0_ = 0.0;    // the grid's lower-left corner
   double block_value_ = 0.0;      // what fieldAt gives a blocked cell
   std::vector<float> clearance_;  // per cell, m
+  std::vector<std::uint8_t> edge_;  // per cell: 1 on an obstacle's edge (inside, with a free neighbour)
+  std::vector<std::array<double, 2>> unseen_;  // centres of the edge cells near the robot not shown
   std::vector<double> field_;     // per cell, m of weighted path; inf: blocked or unreachable
 };
 

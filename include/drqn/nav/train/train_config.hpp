@@ -4,6 +4,7 @@
 
 #include "drqn/nav/control/shield.hpp"
 #include "drqn/nav/control/waypoint.hpp"
+#include "drqn/nav/train/oracle.hpp"
 
 #include "drqn/rl/dqn_agent.hpp"
 #include "drqn/rl/ppo_agent.hpp"
@@ -100,6 +101,8 @@ struct TrainConfig {
   /// path ahead is narrow, the tracker's action is taken instead of the greedy one (exploring
   /// steps stay random) and learned from; the saved model records it.
   TrackerConfig tracker;
+  /// The oracle teacher's parameters (`oracle {...}`; only with train.teacher: oracle).
+  OracleConfig oracle;
   sim::EnvConfig env;
 
   bool isPpo() const { return algorithm == "ppo"; }
@@ -114,7 +117,7 @@ struct TrainConfig {
   bool mixesFamilies(int level) const;
   /// Parses the file layout of data/configs/*.yaml: seed, algorithm, network, architecture,
   /// agent {...} (dqn) or ppo {...} (ppo), train {...}, curriculum {...}, shield {...},
-  /// waypoints {...}, tracker {...}, env {...}
+  /// waypoints {...}, tracker {...}, oracle {...}, env {...}
   /// (sim::EnvConfig keys). Unknown keys, wrong types, values out of range and settings of the
   /// other algorithm throw Error naming the key ("agent.learning_rate: ...").
   static TrainConfig fromYaml(const YAML::Node& root, const std::string& base_dir = ".");
