@@ -267,7 +267,7 @@ double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::P
   for (int k = 1; k <= samples; ++k) {
     at = perception::integrateUnicycle(pose, vel, config_.horizon_s * k / samples);
     lowest = std::min(lowest, clearanceAt(at.x_m, at.y_m));
-    if (unseen && !unseen_.empty()) lowest_unseen = std::min(lowest_unseen, unseenClearance(at.x_m, at.y_m));
+    if (!unseen_.empty()) lowest_unseen = std::min(lowest_unseen, unseenClearance(at.x_m, at.y_m));
   }
   if (end) *end = at;
   if (unseen) *unseen = lowest_unseen;
@@ -287,24 +287,22 @@ int OraclePolicy::act(const perception::Observation& observation) {
     collectUnseen(pose);
     need_unseen = std::min(config_.unseen_margin_m, unseenClearance(pose.x_m, pose.y_m) - 1e-3);
   }
-  double unseen_value = 0.0;
-  double* unseen_out = config_.unseen_margin_m > 0 ? &unseen_value : nullptr;
+  double unseen = kInf;  // the held path's clearance from unshown edges (inf when there are none)
   // Pursuit of the point lookahead_m down the field by the straight-to-goal rule; where its path
   // is not clear, of a point a half and a quarter as far (closer to the path round a corner).
   for (const double share : {1.0, 0.5, 0.25}) {
     const auto target = lookaheadPoint(pose.x_m, pose.y_m, share * config_.lookahead_m);
     const int pursuit = GreedyGoalPolicy::actionToward(
         core::wrapAngle(std::atan2(target[1] - pose.y_m, target[0] - pose.x_m) - pose.yaw_rad));
-    if (pathClearance(pose, pursuit, nullptr, unseen_out) >= need && (!unseen_out || *unseen_out >= need_unseen))
-      return pursuit;
+    if (pathClearance(pose, pursuit, nullptr, &unseen) >= need && unseen >= need_unseen) return pursuit;
   }
   // Its path is not clear: the clear action that ends lowest on the field, facing its descent.
   int best = -1, safest = 0;
   double best_score = kInf, safest_clear = -kInf;
   for (int a = 0; a < perception::kNumActions; ++a) {
     core::Pose2D end;
-    const double lowest = pathClearance(pose, a, &end, unseen_out);
-    const double slack = std::min(lowest - need, unseen_out ? *unseen_out - need_unseen : kInf);
+    const double lowest = pathClearance(pose, a, &end, &unseen);
+    const double slack = std::min(lowest - need, unseen - need_unseen);
     if (slack > safest_clear) {
       safest_clear = slack;
       safest = a;
