@@ -3,6 +3,7 @@
 #include "drqn/nav/control/controller.hpp"
 #include "drqn/nav/control/dwa.hpp"
 #include "drqn/nav/train/oracle.hpp"
+#include "drqn/nav/distributed/sharded_eval.hpp"
 #include "drqn/nav/eval/evaluate.hpp"
 #include "drqn/core/files.hpp"
 #include "drqn/core/keys.hpp"
@@ -48,6 +49,9 @@ struct Target {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun / srun the episodes are dealt over the ranks; rank 0 prints and writes
+  // everything, identical to one process (docs/scale-out.md).
+  drqn::nav::distributed::Comm comm(&argc, &argv);
   CLI::App app{"drqn-eval: greedy evaluation over seeded episodes (seeds SEED ... SEED+N-1),\n"
                "printing SR (success rate), ER (expected return), RT (reach time of the\n"
                "successful episodes) and AAVC (average angular velocity change)."};
@@ -104,8 +108,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (comm.rank() != 0) return e.get_exit_code();  // rank 0 prints it
     return app.exit(e);
   }
+  const bool root = comm.rank() == 0;
+  if (!root) quiet = true;
 
   try {
     // The user's files: no output may be one of them, and every output is checked before the
@@ -245,7 +252,7 @@ int main(int argc, char** argv) {
           if (!sim::isSolvable(*t.env.scenario.fixed, t.env.robot.body, 0.05, 0.05, t.env.reward.goal_tolerance_m)) {
             const std::string what = name + ": no collision-free path from the start to the goal for the robot's body";
             if (strict) throw nav::Error(what + " (--strict)");
-            std::fprintf(stderr, "drqn-eval: warning: %s; its episodes can only time out or collide\n", what.c_str());
+            if (root) std::fprintf(stderr, "drqn-eval: warning: %s; its episodes can only time out or collide\n", what.c_str());
           }
         }
         t.env.validate();
@@ -253,7 +260,7 @@ int main(int argc, char** argv) {
         targets.push_back(std::move(t));
       }
     }
-    if (!traj_dir.empty()) fs::create_directories(traj_dir);
+    if (!traj_dir.empty() && root) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
     std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines, perception_lines;
@@ -275,7 +282,8 @@ int main(int argc, char** argv) {
           }
         };
       }
-      const auto results = nav::runEpisodes(t.env, *policy, opt);
+      const auto results = nav::distributed::runEpisodesSharded(comm, t.env, *policy, opt);
+      if (!root) continue;  // its episodes went to rank 0
       all.push_back(nav::summarize(t.label, results));
       std::vector<nav::CollisionCause> causes;
       for (const auto& r : results) {
@@ -365,6 +373,7 @@ int main(int argc, char** argv) {
         }
       }
     }
+    if (!root) return 0;
     const std::string policy_text = policy_name == "greedy" ? "greedy (straight to the goal)"
                                     : policy_name == "oracle" ? "oracle (the ground-truth planner)"
                                     : policy_name == "dwa"  ? "dwa (" + (dwa_config_path.empty() ? std::string("default parameters") : dwa_config_path) + ")"
@@ -456,6 +465,11 @@ int main(int argc, char** argv) {
     if (!failures_path.empty()) core::writeFileAtomically<nav::Error>(failures_path, failures_csv);
     if (!json_path.empty()) core::writeFileAtomically<nav::Error>(json_path, nav::metricsJson(all));
   } catch (const std::exception& e) {
+    if (comm.distributed()) {  // the other ranks would wait for this one for ever
+      std::fprintf(stderr, "drqn-eval (%s): %s\n", comm.name().c_str(), e.what());
+      std::fflush(stderr);
+      comm.abort(1);
+    }
     std::fprintf(stderr, "drqn-eval: %s\n", e.what());
     return 1;
   }

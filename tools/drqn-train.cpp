@@ -1,6 +1,7 @@
 // drqn-train: trains the double (dueling) DRQN — or a DQN baseline — with curriculum learning
 // in the simulator, from one YAML configuration.
 #include "drqn/core/files.hpp"
+#include "drqn/nav/distributed/comm.hpp"
 #include "drqn/nav/train/trainer.hpp"
 #include "drqn/version.hpp"
 
@@ -11,6 +12,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -33,10 +35,13 @@ std::string clock(double s) {
 
 int main(int argc, char** argv) {
   using namespace drqn;
+  // Under mpirun / srun: rank 0 learns and writes DIR, the other ranks act (docs/scale-out.md).
+  nav::distributed::Comm comm(&argc, &argv);
   CLI::App app{"drqn-train: curriculum training of the double, dueling DRQN (or a DQN baseline).\n"
                "Writes DIR/config.yaml, log.csv, eval.csv, curve.png, model.bin (best held-out\n"
                "evaluation) and checkpoint.bin (+ trainer_state.yaml) for --resume. Ctrl-C writes a\n"
-               "checkpoint before it stops."};
+               "checkpoint before it stops. Under `mpirun -np N` rank 0 is the learner and ranks\n"
+               "1..N-1 are actors (docs/scale-out.md)."};
   app.set_version_flag("--version", DRQN_VERSION_STRING);
   std::string config_path, out_dir, init_model;
   bool resume = false, no_curriculum = false, quiet = false;
@@ -63,8 +68,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (comm.rank() != 0) return e.get_exit_code();  // rank 0 prints it
     return app.exit(e);
   }
+  const bool learner = comm.rank() == 0;
+  if (!learner) quiet = true;
   namespace fs = std::filesystem;
   bool created_out = false, started = false;
   try {
@@ -80,11 +88,11 @@ int main(int argc, char** argv) {
     }
     config.validate();
     if (print_config) {
-      std::cout << YAML::Dump(config.toYaml()) << "\n";
+      if (learner) std::cout << YAML::Dump(config.toYaml()) << "\n";
       return 0;
     }
     if (!*out_opt) throw nav::Error("--out is required");
-    if (!resume) {
+    if (!resume && learner) {
       // A new run writes these files into DIR: none of them may be one of its inputs.
       const std::vector<core::NamedPath> inputs{
           {"--config", config_path}, {"train.init_model", config.train.init_model}, {"train.teacher", config.train.teacher}};
@@ -93,11 +101,13 @@ int main(int argc, char** argv) {
         core::refuseInputAsOutput({"--out's " + std::string(name), (fs::path(out_dir) / name).string()}, inputs);
       }
     }
-    created_out = !fs::exists(out_dir);
-    nav::Trainer trainer(config, out_dir, resume);
+    created_out = learner && !fs::exists(out_dir);
+    nav::Trainer trainer(config, out_dir, resume, &comm);
     started = true;
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
+    if (learner) {  // an actor ends on the signal: the learner holds everything to keep
+      std::signal(SIGINT, onSignal);
+      std::signal(SIGTERM, onSignal);
+    }
     const bool tty = !quiet && ::isatty(2);
     double last_line = -1e9;
     trainer.run(g_stop, [&](const nav::Progress& p) {
@@ -125,6 +135,7 @@ int main(int argc, char** argv) {
       }
     });
     if (tty) std::fprintf(stderr, "\n");
+    if (!learner) return 0;
     const auto p = trainer.progress();
     const char* how = p.env_steps >= p.total_env_steps ? "finished"
                       : g_stop ? "interrupted (checkpoint written)"
@@ -133,10 +144,22 @@ int main(int argc, char** argv) {
                  how, static_cast<long long>(p.env_steps),
                  static_cast<long long>(p.episodes), static_cast<long long>(p.updates), p.level,
                  clock(p.wall_s).c_str(), out_dir.c_str());
+    if (g_stop && comm.distributed()) {
+      // mpirun is ending the run (a lost rank or an interrupt): the actors are gone, so MPI's
+      // finalisation would wait for them.
+      std::fflush(stderr);
+      std::_Exit(1);
+    }
   } catch (const std::exception& e) {
     // A run that could not start (a bad init_model, an impossible architecture) leaves no folder.
     std::error_code ec;
     if (created_out && !started) fs::remove_all(out_dir, ec);
+    if (comm.distributed()) {
+      // One rank's failure ends the run: the others would wait for it for ever.
+      std::fprintf(stderr, "\ndrqn-train (%s): %s\n", comm.name().c_str(), e.what());
+      std::fflush(stderr);
+      comm.abort(1);
+    }
     std::fprintf(stderr, "\ndrqn-train: %s\n", e.what());
     return 1;
   }

@@ -24,6 +24,8 @@ packages=(
   cmake ninja-build g++ pkg-config git
   libeigen3-dev libpcl-dev libopencv-dev libbullet-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # Open MPI for the scale-out (mpirun drqn-train / drqn-eval, docs/scale-out.md)
+  libopenmpi-dev openmpi-bin
   # ROS 1 (Noetic, as Debian packages it) for ros/: roscpp and the messages; roscore/roslaunch for its tests
   libroscpp-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev python3-roslaunch
 )

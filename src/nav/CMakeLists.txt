@@ -5,6 +5,7 @@
 #   drqn::deploy   deploy/   drqn::Navigator for a real robot and its recordings
 #   drqn::nav      train/    the training loop, its configuration and checkpoints
 #                  eval/     evaluation with the paper's metrics, collision diagnosis, plots
+#                  distributed/  MPI ranks and messages: actors, sharded evaluation
 # control and deploy depend on drqn::perception and drqn::rl only: a robot links no Bullet.
 
 # The controller presets (data/controllers/*.yaml), built into drqn::control.
@@ -32,5 +33,11 @@ drqn_module(deploy
 
 drqn_module(nav
   SOURCES eval/evaluate.cpp eval/collision.cpp eval/perception_report.cpp eval/plot.cpp train/train_config.cpp train/train_config_load.cpp
-          train/trainer.cpp train/trainer_eval.cpp train/trainer_checkpoint.cpp train/oracle.cpp
+          train/trainer.cpp train/trainer_eval.cpp train/trainer_checkpoint.cpp train/trainer_mpi.cpp train/oracle.cpp
+          distributed/comm.cpp distributed/sharded_eval.cpp
   PUBLIC_DEPS drqn::control drqn::deploy drqn::sim drqn::rl)
+# distributed/: MPI when DRQN_MPI finds it (docs/scale-out.md); one process otherwise.
+if(DRQN_HAVE_MPI)
+  target_compile_definitions(drqn_nav PRIVATE DRQN_HAVE_MPI)
+  target_link_libraries(drqn_nav PRIVATE MPI::MPI_C)
+endif()

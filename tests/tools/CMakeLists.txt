@@ -21,3 +21,12 @@ if(TARGET drqn-run AND TARGET drqn-sim AND TARGET drqn-costmap AND TARGET drqn-e
     DRQN_TRAIN_EXE="$<TARGET_FILE:drqn-train>" DRQN_RUN_EXE="$<TARGET_FILE:drqn-run>")
   add_dependencies(test_tool_inputs drqn-run drqn-sim drqn-costmap drqn-eval drqn-plot drqn-train)
 endif()
+# mpirun drqn-train / drqn-eval (label mpi; docs/scale-out.md): the learner and its actors, the
+# sharded evaluation, a lost actor.
+if(DRQN_HAVE_MPI AND MPIEXEC_EXECUTABLE AND TARGET drqn-train AND TARGET drqn-eval)
+  drqn_test(test_tool_mpi SOURCES test_mpi.cpp DEPS drqn::nav LABELS mpi)
+  target_compile_definitions(test_tool_mpi PRIVATE DRQN_TRAIN_EXE="$<TARGET_FILE:drqn-train>"
+                                                   DRQN_EVAL_EXE="$<TARGET_FILE:drqn-eval>"
+                                                   DRQN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_tool_mpi drqn-train drqn-eval)
+endif()

@@ -114,8 +114,13 @@ std::vector<EpisodeResult> runEpisodes(const sim::EnvConfig& env_config, const P
                                        const EvalOptions& options) {
   if (options.episodes < 0) throw Error("evaluation: episodes must be >= 0");
   if (auto* model = dynamic_cast<const ModelPolicy*>(&policy)) model->checkCompatible(env_config);
+  if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards) {
+    throw Error("evaluation: shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards));
+  }
   std::vector<EpisodeResult> results(static_cast<std::size_t>(options.episodes));
-  const int threads = std::max(1, std::min(options.threads, std::max(1, options.episodes)));
+  // This shard's episodes: shard, shard + shards, ...
+  const int mine = options.episodes > options.shard ? (options.episodes - options.shard - 1) / options.shards + 1 : 0;
+  const int threads = std::max(1, std::min(options.threads, std::max(1, mine)));
   std::atomic<int> next{0};
   std::mutex mutex;
   int finished = 0;
@@ -126,17 +131,18 @@ std::vector<EpisodeResult> runEpisodes(const sim::EnvConfig& env_config, const P
       std::unique_ptr<Policy> own = policy.clone();
       std::optional<PerceptionAuditor> auditor;
       if (options.perception_report) auditor.emplace(env_config);
-      for (int i = next++; i < options.episodes; i = next++) {
+      for (int k = next++; k < mine; k = next++) {
+        const int i = options.shard + k * options.shards;
         results[static_cast<std::size_t>(i)] = runOne(env, *own, options.first_seed + static_cast<std::uint64_t>(i),
                                                       auditor ? &*auditor : nullptr);
         std::lock_guard<std::mutex> lock(mutex);
         ++finished;
-        if (options.progress) options.progress(finished, options.episodes);
+        if (options.progress) options.progress(finished, mine);
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex);
       if (!failure) failure = std::current_exception();
-      next = options.episodes;
+      next = mine;
     }
   };
   std::vector<std::thread> pool;

@@ -262,6 +262,8 @@ void TrainConfig::validate() const {
     }
   }
   if (t.teacher_steps < 0) bad("train.teacher_steps", "must be >= 0");
+  if (t.sync_every < 1) bad("train.sync_every", "must be >= 1");
+  if (!(t.actor_timeout_s > 0)) bad("train.actor_timeout_s", "must be > 0");
   if (t.teacher_steps > 0 && t.teacher == "none") bad("train.teacher_steps", "needs train.teacher");
   if (t.mix_after_curriculum && !(t.office_share + t.coffee_share > 0)) {
     bad("train.mix_after_curriculum", "needs train.office_share or train.coffee_share above 0");

@@ -5,6 +5,7 @@
 #include "trainer_detail.hpp"
 
 #include "drqn/nav/control/dwa.hpp"
+#include "drqn/nav/distributed/comm.hpp"
 #include "drqn/nav/eval/plot.hpp"
 #include "drqn/nav/train/oracle.hpp"
 #include "drqn/rl/serialize.hpp"
@@ -32,22 +33,36 @@ sim::Family trainingFamily(std::uint64_t episode_seed, double office_share, doub
   return sim::Family::Random;
 }
 
-Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool resume)
-    : config_(config), out_dir_(out_dir) {
+Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool resume, distributed::Comm* comm)
+    : config_(config),
+      out_dir_(out_dir),
+      comm_(comm && comm->distributed() ? comm : nullptr),
+      rank_(comm_ ? comm_->rank() : 0) {
   config_.validate();
-  std::error_code ec;
+  if (comm_ && config_.isPpo()) {
+    throw Error("algorithm: ppo trains in one process (run drqn-train without mpirun, or with -np 1)");
+  }
+  if (comm_ && config_.agent.stored_state) {
+    throw Error("agent.stored_state: stored-state acting trains in one process (run drqn-train without mpirun)");
+  }
+  const bool actor = rank_ > 0;  // an actor touches no file
   const fs::path dir(out_dir_);
-  const bool has_run = fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "log.csv");
-  if (resume && !fs::exists(dir / "checkpoint.bin")) {
-    throw Error(out_dir_ + ": nothing to resume (no checkpoint.bin)");
+  if (!actor) {
+    std::error_code ec;
+    const bool has_run = fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "log.csv");
+    if (resume && !fs::exists(dir / "checkpoint.bin")) {
+      throw Error(out_dir_ + ": nothing to resume (no checkpoint.bin)");
+    }
+    if (!resume && has_run) {
+      throw Error(out_dir_ + ": holds a training run already; use --resume or another --out");
+    }
+    fs::create_directories(dir, ec);
+    if (ec) throw Error(out_dir_ + ": cannot create the directory (" + ec.message() + ")");
   }
-  if (!resume && has_run) {
-    throw Error(out_dir_ + ": holds a training run already; use --resume or another --out");
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(out_dir_ + ": cannot create the directory (" + ec.message() + ")");
 
-  if (config_.isPpo()) {
+  if (actor) {
+    acting_ = std::make_unique<rl::Network<float>>(config_.networkConfig(), config_.seed);
+  } else if (config_.isPpo()) {
     ppo_ = std::make_unique<rl::PpoAgent>(config_.ppoAgent());
   } else {
     agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
@@ -65,7 +80,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   }
   const bool carry = !config_.isPpo() && config_.agent.stored_state;  // R2D2 acting
   for (int i = 0; i < config_.train.num_envs; ++i) {
-    slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, config_.seed));
+    slots_.push_back(std::make_unique<EnvSlot>(i, config_.env, config_.networkConfig(), carry, slotSeed()));
     if (config_.waypoints.enabled) {
       slots_.back()->steering.emplace(waypointConfig(), config_.env.costmap);
       slots_.back()->steering->setTracker(config_.tracker);
@@ -81,6 +96,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   }
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;
+  if (actor) return;  // its weights, counters and episode indices come in the learner's start message
   if (resume) {
     restoreCheckpoint();
   } else {
@@ -134,9 +150,16 @@ const rl::DqnAgent& Trainer::agent() const {
   return *agent_;
 }
 
-const rl::Network<float>& Trainer::network() const { return agent_ ? agent_->online() : ppo_->network(); }
+const rl::Network<float>& Trainer::network() const {
+  return acting_ ? *acting_ : agent_ ? agent_->online() : ppo_->network();
+}
 
-std::int64_t Trainer::updates() const { return agent_ ? agent_->updates() : ppo_->updates(); }
+std::int64_t Trainer::updates() const { return agent_ ? agent_->updates() : ppo_ ? ppo_->updates() : 0; }
+
+std::uint64_t Trainer::slotSeed() const {
+  return rank_ == 0 ? config_.seed
+                    : sim::mixSeed(config_.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(rank_));
+}
 
 void Trainer::saveModel(const std::string& path) const {
   std::ostringstream meta;
@@ -177,7 +200,7 @@ WaypointConfig Trainer::waypointConfig() const {
 void Trainer::startEpisode(EnvSlot& s, int level) {
   s.level = level;
   s.env.setLevel(level);
-  const std::uint64_t seed = sim::VectorEnv::episodeSeed(config_.seed, s.index, s.episode);
+  const std::uint64_t seed = sim::VectorEnv::episodeSeed(slotSeed(), s.index, s.episode);
   const sim::Family f = config_.mixesFamilies(level)
                             ? trainingFamily(seed, config_.train.office_share, config_.train.coffee_share)
                             : sim::Family::Random;
@@ -276,15 +299,20 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
     }
     if (r.terminated || r.truncated) {
       s.finished = true;
-      s.success = r.info.success;
-      s.collision = r.info.collision;
-      s.timeout = !r.info.success && !r.info.collision;
-      s.done_maps.swap(s.maps), s.done_states.swap(s.states);
-      s.done_actions.swap(s.actions), s.done_rewards.swap(s.rewards);
-      s.done_teachers.swap(s.teachers);
-      s.done_ret = s.ret;
-      s.done_level = s.level;
-      s.done_mixed = s.mixed;
+      FinishedEpisode& d = s.done;
+      d.rank = rank_;
+      d.slot = s.index;
+      d.episode = s.episode;
+      d.success = r.info.success;
+      d.collision = r.info.collision;
+      d.timeout = !r.info.success && !r.info.collision;
+      d.labelled = s.teacher != nullptr;
+      d.maps.swap(s.maps), d.states.swap(s.states);
+      d.actions.swap(s.actions), d.rewards.swap(s.rewards);
+      d.teachers.swap(s.teachers);
+      d.ret = s.ret;
+      d.level = s.level;
+      d.mixed = s.mixed;
       ++s.episode;
       startEpisode(s, curriculum_->level());
     } else {
@@ -294,38 +322,38 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
   }
 }
 
-void Trainer::finishEpisode(EnvSlot& s) {
+void Trainer::finishEpisode(const FinishedEpisode& d) {
   const auto& net = config_.networkConfig();
   const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
-  const std::size_t steps = s.done_actions.size();
+  const std::size_t steps = d.actions.size();
   if (agent_) {  // DQN: the whole episode into the sequence replay (PPO recorded it step by step)
-    agent_->beginEpisode(s.frame(0, hw));
+    agent_->beginEpisode(d.frame(0, hw));
     for (std::size_t t = 0; t < steps; ++t) {
       const bool last = t + 1 == steps;
-      agent_->observe(s.done_actions[t], static_cast<float>(s.done_rewards[t] * config_.train.reward_scale),
-                      last && !s.timeout, s.frame(t + 1, hw), s.teacher ? s.done_teachers[t] : -1);
+      agent_->observe(d.actions[t], static_cast<float>(d.rewards[t] * config_.train.reward_scale),
+                      last && !d.timeout, d.frame(t + 1, hw), d.labelled ? d.teachers[t] : -1);
     }
   }
   EpisodeLog log;
   log.env_steps = env_steps_;
   log.episode = static_cast<std::int64_t>(episodes_.size());
-  log.level = s.done_level;
-  log.episode_return = s.done_ret;
-  log.success = s.success, log.collision = s.collision, log.timeout = s.timeout;
+  log.level = d.level;
+  log.episode_return = d.ret;
+  log.success = d.success, log.collision = d.collision, log.timeout = d.timeout;
   log.length = static_cast<int>(steps);
   log.epsilon = epsilon();
   log.mean_loss = loss_count_ ? loss_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
   log.mean_q = loss_count_ ? q_sum_ / loss_count_ : std::numeric_limits<double>::quiet_NaN();
   loss_sum_ = q_sum_ = 0.0;
   loss_count_ = 0;
+  log.rank = d.rank;
   log.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
   episodes_.push_back(log);
-  s.finished = false;
 
   // The curriculum counts the random-family episodes of its level below the final one.
-  if (config_.curriculum.enabled && s.done_level == curriculum_->level() && !s.done_mixed &&
+  if (config_.curriculum.enabled && d.level == curriculum_->level() && !d.mixed &&
       curriculum_->level() < config_.env.scenario.random.finalLevel()) {
-    curriculum_->record(s.success);
+    curriculum_->record(d.success);
   }
 }
 

@@ -57,6 +57,9 @@ void Trainer::writeCheckpoint() {
     for (auto v : rs) e["rng"].push_back(std::to_string(v));
     st["envs"].push_back(e);
   }
+  // Under MPI: the next episode index of each actor slot ("rank.slot"), where a resumed run's
+  // actors start.
+  for (const auto& [key, next] : actor_episodes_) st["actors"][key] = next;
   core::writeFileAtomically<Error>((dir / "trainer_state.yaml").string(), YAML::Dump(st) + "\n");
   fs::rename(dir / "checkpoint.bin.tmp", dir / "checkpoint.bin");
 }
@@ -205,6 +208,9 @@ void Trainer::restoreCheckpoint() {
   loss_count_ = st["loss_count"].as<int>();
   last_loss_ = parseDouble(st["last_loss"].as<std::string>());
   wall_offset_s_ = parseDouble(st["wall_s"].as<std::string>());
+  if (const YAML::Node actors = st["actors"]) {
+    for (const auto& kv : actors) actor_episodes_[kv.first.as<std::string>()] = kv.second.as<std::uint64_t>();
+  }
   const YAML::Node envs = st["envs"];
   if (!envs || envs.size() != slots_.size()) {
     throw Error(out_dir_ + "/trainer_state.yaml: holds " + std::to_string(envs ? envs.size() : 0) +
@@ -242,7 +248,12 @@ void Trainer::restoreCheckpoint() {
     e.episode_return = parseDouble(r[3]);
     e.success = r[4] == "1", e.collision = r[5] == "1", e.timeout = r[6] == "1";
     e.length = std::stoi(r[7]), e.epsilon = parseDouble(r[8]);
-    e.mean_loss = parseDouble(r[9]), e.mean_q = parseDouble(r[10]), e.wall_s = parseDouble(r[11]);
+    e.mean_loss = parseDouble(r[9]), e.mean_q = parseDouble(r[10]);
+    if (r.size() >= 13) {  // with the rank column (logs before it have 12)
+      e.rank = std::stoi(r[11]), e.wall_s = parseDouble(r[12]);
+    } else {
+      e.wall_s = parseDouble(r[11]);
+    }
     episodes_.push_back(e);
   }
   for (const auto& r : readCsv(dir / "eval.csv")) {

@@ -35,7 +35,7 @@ inline std::string hexDouble(double v) {
 inline double parseDouble(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
 
 inline const char* const kLogHeader =
-    "env_steps,episode,level,return,success,collision,timeout,length,epsilon,mean_loss,mean_q,wall_s\n";
+    "env_steps,episode,level,return,success,collision,timeout,length,epsilon,mean_loss,mean_q,rank,wall_s\n";
 inline const char* const kEvalHeader =
     "env_steps,updates,level,episodes,success_rate,collision_rate,timeout_rate,expected_return,"
     "reach_time,aavc,wall_s\n";
@@ -56,6 +56,35 @@ inline std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
   return rows;
 }
 
+}  // namespace detail
+
+namespace detail {
+/// A finished training episode as the replay takes it: the newest map and the state of each
+/// of its steps + 1 observations, and its steps. Under MPI an actor sends it to the learner.
+struct FinishedEpisode {
+  int rank = 0;               ///< the process that played it (0: the learner's own slots)
+  int slot = 0;               ///< its environment slot on that process
+  std::uint64_t episode = 0;  ///< the slot's episode index
+  int level = 0;
+  bool mixed = false;  ///< from the office-like or coffee-like generator
+  bool success = false, collision = false, timeout = false;
+  bool labelled = false;  ///< a teacher labelled its steps (teachers holds one action per step)
+  double ret = 0.0;
+  std::vector<std::uint8_t> maps;
+  std::vector<float> states;
+  std::vector<int> actions;
+  std::vector<int> teachers;
+  std::vector<float> rewards;
+
+  rl::Frame frame(std::size_t t, std::size_t hw) const {
+    rl::Frame f;
+    f.map = maps.data() + t * hw;
+    f.map_size = hw;
+    f.state = states.data() + 4 * t;
+    f.state_size = 4;
+    return f;
+  }
+};
 }  // namespace detail
 
 struct Trainer::EnvSlot {
@@ -80,15 +109,7 @@ struct Trainer::EnvSlot {
   double ret = 0.0;
   // Set by a worker when the episode ended in this vector step; consumed by the main thread.
   bool finished = false;
-  bool success = false, collision = false, timeout = false;
-  std::vector<std::uint8_t> done_maps;
-  std::vector<float> done_states;
-  std::vector<int> done_actions;
-  std::vector<int> done_teachers;
-  std::vector<float> done_rewards;
-  double done_ret = 0.0;
-  int done_level = 0;
-  bool done_mixed = false;
+  detail::FinishedEpisode done;
   // PPO: this environment's steps since the last update (policy inputs of historyFrames() maps,
   // newest states, the steps).
   std::vector<std::uint8_t> seg_maps;
@@ -99,14 +120,6 @@ struct Trainer::EnvSlot {
     const rl::Frame f = newestFrame(o, rows, cols);
     maps.insert(maps.end(), f.map, f.map + f.map_size);
     states.insert(states.end(), o.state.begin(), o.state.end());
-  }
-  rl::Frame frame(std::size_t t, std::size_t hw) const {
-    rl::Frame f;
-    f.map = done_maps.data() + t * hw;
-    f.map_size = hw;
-    f.state = done_states.data() + 4 * t;
-    f.state_size = 4;
-    return f;
   }
 };
 

@@ -80,6 +80,14 @@ void Trainer::evaluate() {
 
 void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
                   double report_every_s) {
+  if (comm_) {  // an MPI run of more than one process (trainer_mpi.cpp)
+    if (rank_ == 0) {
+      runLearner(stop, report, report_every_s);
+    } else {
+      runActor(stop);
+    }
+    return;
+  }
   start_wall_ = nowSeconds();
   double last_report = -1e9;
   const int threads = config_.train.threads;
@@ -96,7 +104,7 @@ void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const 
                         [&](int w) { stepSlots(static_cast<std::size_t>(w), n, workers); });
     env_steps_ += static_cast<std::int64_t>(n);
     for (auto& s : slots_) {
-      if (s->finished) finishEpisode(*s);
+      if (s->finished) finishEpisode(s->done), s->finished = false;
     }
     // Learner: PPO after every rollout; DQN updates at the configured replay ratio, on all threads.
     if (ppo_) {
@@ -104,38 +112,52 @@ void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const 
     } else if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
       update_debt_ += static_cast<double>(n) * config_.train.updates_per_step;
       rl::setThreads(threads);
-      while (update_debt_ >= 1.0) {
-        const rl::UpdateStats st = agent_->update();
-        loss_sum_ += st.loss, q_sum_ += st.mean_q, ++loss_count_;
-        last_loss_ = st.loss;
-        update_debt_ -= 1.0;
-      }
+      while (update_debt_ >= 1.0) dqnUpdate();
     }
-    if (config_.train.eval_every > 0 && env_steps_ >= next_eval_) {
-      evaluate();
-      next_eval_ += config_.train.eval_every;
-    }
-    if (config_.train.checkpoint_every > 0 && env_steps_ >= next_checkpoint_) {
-      writeCheckpoint();
-      next_checkpoint_ += config_.train.checkpoint_every;
-    }
+    evaluateAndCheckpointWhenDue();
     const double now = nowSeconds();
     if (report && now - last_report >= report_every_s) {
-      Progress p = progress();
-      p.steps_per_s = static_cast<double>(env_steps_ - steps_at_start) / std::max(1e-9, now - start_wall_);
-      report(p);
+      report(progressSince(steps_at_start));
       last_report = now;
     }
   }
+  finishRun(steps_at_start, report);
+}
+
+void Trainer::dqnUpdate() {
+  const rl::UpdateStats st = agent_->update();
+  loss_sum_ += st.loss, q_sum_ += st.mean_q, ++loss_count_;
+  last_loss_ = st.loss;
+  update_debt_ -= 1.0;
+}
+
+bool Trainer::evaluateAndCheckpointWhenDue() {
+  bool any = false;
+  if (config_.train.eval_every > 0 && env_steps_ >= next_eval_) {
+    evaluate();
+    next_eval_ += config_.train.eval_every;
+    any = true;
+  }
+  if (config_.train.checkpoint_every > 0 && env_steps_ >= next_checkpoint_) {
+    writeCheckpoint();
+    next_checkpoint_ += config_.train.checkpoint_every;
+    any = true;
+  }
+  return any;
+}
+
+void Trainer::finishRun(std::int64_t steps_at_start, const std::function<void(const Progress&)>& report) {
   if (evals_.empty() || evals_.back().env_steps != env_steps_) {
     if (env_steps_ >= config_.train.total_env_steps) evaluate();  // the final model is judged too
   }
   writeCheckpoint();
-  if (report) {
-    Progress p = progress();
-    p.steps_per_s = static_cast<double>(env_steps_ - steps_at_start) / std::max(1e-9, nowSeconds() - start_wall_);
-    report(p);
-  }
+  if (report) report(progressSince(steps_at_start));
+}
+
+Progress Trainer::progressSince(std::int64_t steps_at_start) const {
+  Progress p = progress();
+  p.steps_per_s = static_cast<double>(env_steps_ - steps_at_start) / std::max(1e-9, nowSeconds() - start_wall_);
+  return p;
 }
 
 Progress Trainer::progress() const {
@@ -165,10 +187,10 @@ void Trainer::appendLogs() {
   log << kLogHeader;
   char line[512];
   for (const auto& e : episodes_) {
-    std::snprintf(line, sizeof line, "%lld,%lld,%d,%.6g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.3f\n",
+    std::snprintf(line, sizeof line, "%lld,%lld,%d,%.6g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%d,%.3f\n",
                   static_cast<long long>(e.env_steps), static_cast<long long>(e.episode), e.level,
                   e.episode_return, e.success, e.collision, e.timeout, e.length, e.epsilon, e.mean_loss,
-                  e.mean_q, e.wall_s);
+                  e.mean_q, e.rank, e.wall_s);
     log << line;
   }
   core::writeFileAtomically<Error>((dir / "log.csv").string(), log.str());

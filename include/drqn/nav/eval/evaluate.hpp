@@ -61,6 +61,10 @@ struct EvalOptions {
   int threads = 2;
   /// Audit each step's costmap against the simulator's ground truth (EpisodeResult::perception).
   bool perception_report = false;
+  /// Runs only the episodes i with i % shards == shard (one rank's share of a sharded
+  /// evaluation); the others stay default-constructed in the result.
+  int shard = 0;
+  int shards = 1;
   /// Called after each finished episode with (finished, total), from the calling thread's
   /// point of view serialised; may be empty.
   std::function<void(int, int)> progress;

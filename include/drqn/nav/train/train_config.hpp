@@ -60,6 +60,11 @@ struct LoopConfig {
   /// over the first teacher_steps environment steps; the student drives the rest, ε-greedy);
   /// 0: the teacher only labels.
   std::int64_t teacher_steps = 0;
+  /// Under MPI (docs/scale-out.md): the learner sends its weights to the actors every
+  /// sync_every updates, and stops the run (with a checkpoint) when an actor has sent
+  /// nothing for actor_timeout_s seconds.
+  std::int64_t sync_every = 50;
+  double actor_timeout_s = 120.0;
 };
 
 /// Curriculum over the random family's levels: level up when the success rate over the last

@@ -15,12 +15,19 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace drqn::nav {
+namespace distributed {
+class Comm;
+}
+namespace detail {
+struct FinishedEpisode;
+}
 
 /// The scenario family of a training episode: a uniform draw from its seed against
 /// train.office_share and train.coffee_share (Office below the first, Coffee below their sum,
@@ -41,6 +48,7 @@ struct EpisodeLog {
   /// terms) and the mean critic value V(s) of the rollout.
   double mean_loss = 0.0;
   double mean_q = 0.0;
+  int rank = 0;  ///< the MPI rank of the actor that played it (0: one process)
   double wall_s = 0.0;
 };
 
@@ -69,12 +77,21 @@ class Trainer {
   /// (checkpoint.bin, trainer_state.yaml and, for PPO and stored-state runs, slots.bin with
   /// the partial rollouts and the carried LSTM states). Throws Error on a bad directory or a
   /// checkpoint of another configuration or algorithm.
-  Trainer(const TrainConfig& config, const std::string& out_dir, bool resume);
+  ///
+  /// With `comm` naming more than one process (an MPI run, docs/scale-out.md), rank 0 is the
+  /// learner (replay, updates, evaluations, checkpoints, logs: everything above) and the other
+  /// ranks are actors that touch no file: each steps train.num_envs environments with the
+  /// weights the learner sends every train.sync_every updates and sends it each finished
+  /// episode. A DQN run only (PPO and stored-state acting are refused).
+  Trainer(const TrainConfig& config, const std::string& out_dir, bool resume, distributed::Comm* comm = nullptr);
   ~Trainer();
 
   /// Runs until total_env_steps, max_wall_s or `stop` (checked every vector step; a
   /// checkpoint is written before returning in every case). `report` is called about
-  /// every `report_every_s` seconds and at the end.
+  /// every `report_every_s` seconds and at the end. Under MPI every rank calls it: the
+  /// learner returns when the run ends, an actor when the learner tells it to stop. An actor
+  /// silent for train.actor_timeout_s makes the learner write a checkpoint and throw Error
+  /// naming its rank.
   void run(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
            double report_every_s = 0.5);
 
@@ -94,7 +111,21 @@ class Trainer {
   double epsilon() const;  ///< the linear exploration schedule at the current step count
   void startEpisode(EnvSlot& slot, int level);
   void stepSlots(std::size_t begin, std::size_t end, std::size_t stride);
-  void finishEpisode(EnvSlot& slot);
+  void finishEpisode(const detail::FinishedEpisode& episode);
+  void dqnUpdate();  ///< one DQN update, its loss logged, one update of debt paid
+  /// The held-out evaluation and the checkpoint whose step counts have come; true if any ran.
+  bool evaluateAndCheckpointWhenDue();
+  /// The end of run(): the final evaluation (at the budget), the checkpoint, the last report.
+  void finishRun(std::int64_t steps_at_start, const std::function<void(const Progress&)>& report);
+  Progress progressSince(std::int64_t steps_at_start) const;  ///< with the step rate since then
+  // MPI (trainer_mpi.cpp): the learner's and the actors' loops and their messages.
+  void runLearner(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
+                  double report_every_s);
+  void runActor(const std::atomic<bool>& stop);
+  std::vector<std::uint8_t> weightsMessage(int actor) const;
+  void applyWeights(const std::vector<std::uint8_t>& bytes, bool start);
+  /// The seed of an actor's episodes and exploration: the configuration's seed for rank 0.
+  std::uint64_t slotSeed() const;
   void ppoUpdate();
   void evaluate();
   void writeCheckpoint();
@@ -113,6 +144,13 @@ class Trainer {
 
   TrainConfig config_;
   std::string out_dir_;
+  distributed::Comm* comm_ = nullptr;  ///< the MPI run, when there is one of more than one process
+  int rank_ = 0;
+  /// An actor's copy of the learner's online network (actors keep no agent and no replay).
+  std::unique_ptr<rl::Network<float>> acting_;
+  /// The learner's count of the episodes each actor slot has sent ("rank.slot" → next index):
+  /// a resumed run's actors start their slots there.
+  std::map<std::string, std::uint64_t> actor_episodes_;
   std::unique_ptr<rl::DqnAgent> agent_;
   std::unique_ptr<rl::PpoAgent> ppo_;
   std::optional<ActionShield> shield_;  ///< config_.shield, when enabled
