@@ -110,8 +110,8 @@ void Trainer::applyWeights(const std::vector<std::uint8_t>& bytes, bool start) {
 }
 
 void Trainer::runActor(const std::atomic<bool>&) {
-  // The actor stops when the learner says so (a Ctrl-C reaches the learner too, which
-  // checkpoints and then stops every actor).
+  // The actor runs until the learner's stop message; a signal ends it at once (drqn-train
+  // sets no handler on actors: the learner holds everything worth a checkpoint).
   Comm& c = *comm_;
   std::vector<std::uint8_t> msg;
   c.receive(distributed::kStart, msg, nullptr, 0);
@@ -175,7 +175,10 @@ void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void
     const auto steps = static_cast<std::int64_t>(d.actions.size());
     env_steps_ += steps;
     if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
-      update_debt_ += static_cast<double>(steps) * config_.train.updates_per_step;
+      // A learner slower than its actors does not run up a debt it could never pay (nor leave
+      // one that a resumed run would pay in one go).
+      update_debt_ = std::min(update_debt_ + static_cast<double>(steps) * config_.train.updates_per_step,
+                              static_cast<double>(config_.train.sync_every));
     }
     std::uint64_t& next = actor_episodes_[actorKey(from, d.slot)];
     next = std::max(next, d.episode + 1);
