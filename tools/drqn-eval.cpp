@@ -111,8 +111,8 @@ int main(int argc, char** argv) {
     if (comm.rank() != 0) return e.get_exit_code();  // rank 0 prints it
     return app.exit(e);
   }
-  const bool root = comm.rank() == 0;
-  if (!root) quiet = true;
+  const bool rank0 = comm.rank() == 0;
+  if (!rank0) quiet = true;
 
   try {
     // The user's files: no output may be one of them, and every output is checked before the
@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
           if (!sim::isSolvable(*t.env.scenario.fixed, t.env.robot.body, 0.05, 0.05, t.env.reward.goal_tolerance_m)) {
             const std::string what = name + ": no collision-free path from the start to the goal for the robot's body";
             if (strict) throw nav::Error(what + " (--strict)");
-            if (root) std::fprintf(stderr, "drqn-eval: warning: %s; its episodes can only time out or collide\n", what.c_str());
+            if (rank0) std::fprintf(stderr, "drqn-eval: warning: %s; its episodes can only time out or collide\n", what.c_str());
           }
         }
         t.env.validate();
@@ -260,7 +260,7 @@ int main(int argc, char** argv) {
         targets.push_back(std::move(t));
       }
     }
-    if (!traj_dir.empty() && root) fs::create_directories(traj_dir);
+    if (!traj_dir.empty() && rank0) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
     std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines, perception_lines;
@@ -283,7 +283,7 @@ int main(int argc, char** argv) {
         };
       }
       const auto results = nav::distributed::runEpisodesSharded(comm, t.env, *policy, opt);
-      if (!root) continue;  // its episodes went to rank 0
+      if (!rank0) continue;  // its episodes went to rank 0
       all.push_back(nav::summarize(t.label, results));
       std::vector<nav::CollisionCause> causes;
       for (const auto& r : results) {
@@ -373,7 +373,7 @@ int main(int argc, char** argv) {
         }
       }
     }
-    if (!root) return 0;
+    if (!rank0) return 0;
     const std::string policy_text = policy_name == "greedy" ? "greedy (straight to the goal)"
                                     : policy_name == "oracle" ? "oracle (the ground-truth planner)"
                                     : policy_name == "dwa"  ? "dwa (" + (dwa_config_path.empty() ? std::string("default parameters") : dwa_config_path) + ")"
