@@ -41,7 +41,7 @@ std::vector<std::uint8_t> episodeMessage(int steps, std::uint64_t seed) {
   std::vector<std::int32_t> actions(n), teachers(n);
   for (std::size_t t = 0; t < n; ++t) actions[t] = teachers[t] = static_cast<std::int32_t>(rng.uniformInt(28));
   nav::distributed::Writer w;
-  w.put<std::int32_t>(0), w.put<std::uint64_t>(0), w.put<std::int32_t>(4), w.put<std::uint8_t>(16), w.put(0.0);
+  w.put<std::int32_t>(0), w.put<std::uint64_t>(0), w.put<std::int32_t>(4), w.put<std::uint8_t>(0), w.put(0.0);
   w.putArray(maps.data(), maps.size());
   w.putArray(states.data(), states.size());
   w.putArray(actions.data(), n);

@@ -14,6 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using drqn::test::run;
+using drqn::test::slurp;
 
 const std::string kSim = DRQN_SIM_EXE;
 const std::string kCostmap = DRQN_COSTMAP_EXE;
@@ -29,11 +30,6 @@ fs::path freshDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }

@@ -21,6 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using drqn::test::run;
+using drqn::test::slurp;
 
 const std::string kTrain = DRQN_TRAIN_EXE;
 const std::string kEval = DRQN_EVAL_EXE;
@@ -32,11 +33,6 @@ fs::path freshDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 // log.csv's rank column: episodes per rank.

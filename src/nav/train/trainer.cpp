@@ -306,7 +306,6 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       d.success = r.info.success;
       d.collision = r.info.collision;
       d.timeout = !r.info.success && !r.info.collision;
-      d.labelled = s.teacher != nullptr;
       d.maps.swap(s.maps), d.states.swap(s.states);
       d.actions.swap(s.actions), d.rewards.swap(s.rewards);
       d.teachers.swap(s.teachers);
@@ -331,7 +330,7 @@ void Trainer::finishEpisode(const FinishedEpisode& d) {
     for (std::size_t t = 0; t < steps; ++t) {
       const bool last = t + 1 == steps;
       agent_->observe(d.actions[t], static_cast<float>(d.rewards[t] * config_.train.reward_scale),
-                      last && !d.timeout, d.frame(t + 1, hw), d.labelled ? d.teachers[t] : -1);
+                      last && !d.timeout, d.frame(t + 1, hw), d.labelled() ? d.teachers[t] : -1);
     }
   }
   EpisodeLog log;

@@ -68,14 +68,14 @@ struct FinishedEpisode {
   int level = 0;
   bool mixed = false;  ///< from the office-like or coffee-like generator
   bool success = false, collision = false, timeout = false;
-  bool labelled = false;  ///< a teacher labelled its steps (teachers holds one action per step)
   double ret = 0.0;
   std::vector<std::uint8_t> maps;
   std::vector<float> states;
   std::vector<int> actions;
-  std::vector<int> teachers;
+  std::vector<int> teachers;  ///< the teacher's action for each step; empty without a teacher
   std::vector<float> rewards;
 
+  bool labelled() const { return !teachers.empty(); }
   rl::Frame frame(std::size_t t, std::size_t hw) const {
     rl::Frame f;
     f.map = maps.data() + t * hw;

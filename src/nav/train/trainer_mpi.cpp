@@ -28,8 +28,8 @@ std::vector<std::uint8_t> packEpisode(const FinishedEpisode& d) {
   w.put<std::int32_t>(d.slot);
   w.put<std::uint64_t>(d.episode);
   w.put<std::int32_t>(d.level);
-  const std::uint8_t flags = static_cast<std::uint8_t>(d.mixed | d.success << 1 | d.collision << 2 |
-                                                       d.timeout << 3 | d.labelled << 4);
+  const std::uint8_t flags =
+      static_cast<std::uint8_t>(d.mixed | d.success << 1 | d.collision << 2 | d.timeout << 3);
   w.put(flags);
   w.put(d.ret);
   w.putArray(d.maps.data(), d.maps.size());
@@ -50,7 +50,7 @@ FinishedEpisode unpackEpisode(const std::vector<std::uint8_t>& bytes, int rank, 
   d.episode = r.get<std::uint64_t>();
   d.level = r.get<std::int32_t>();
   const auto flags = r.get<std::uint8_t>();
-  d.mixed = flags & 1, d.success = flags & 2, d.collision = flags & 4, d.timeout = flags & 8, d.labelled = flags & 16;
+  d.mixed = flags & 1, d.success = flags & 2, d.collision = flags & 4, d.timeout = flags & 8;
   d.ret = r.get<double>();
   d.maps = r.getArray<std::uint8_t>();
   d.states = r.getArray<float>();
@@ -61,7 +61,7 @@ FinishedEpisode unpackEpisode(const std::vector<std::uint8_t>& bytes, int rank, 
   d.rewards = r.getArray<float>();
   const std::size_t n = d.actions.size();
   if (!r.atEnd() || n == 0 || d.rewards.size() != n || d.maps.size() != (n + 1) * hw || d.states.size() != 4 * (n + 1) ||
-      (d.labelled && d.teachers.size() != n)) {
+      (d.labelled() && d.teachers.size() != n)) {
     throw Error("an episode from actor rank " + std::to_string(rank) + ": damaged (" + std::to_string(n) + " steps, " +
                 std::to_string(d.maps.size()) + " map bytes)");
   }
