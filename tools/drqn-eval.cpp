@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios, assignments;
   int episodes = 200, threads = 2, level = -1, max_successes = 5;
   std::uint64_t seed = 0;
-  bool quiet = false, strict = false, perception_report = false;
+  bool quiet = false, strict = false, perception_report = false, oracle_agreement = false;
   app.add_option("--model", model_path, "model file (docs/model-format.md)");
   app.add_option("--policy", policy_name,
                  "model | greedy (straight to the goal, blind) | dwa (Dynamic Window Approach on the costmap) | oracle (a planner on the simulator's ground truth, the teacher train.teacher: oracle)")
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   app.add_option("--set", assignments,
                  "override one key: a controller key (planner.inflation=0.25), with env. an environment "
                  "key (env.camera.mount.pitch=10, env.pipeline.rescue_neighbors=0, env.noise.enabled=false), "
-                 "with oracle. a key of --policy oracle (oracle.unseen_margin=0.25); "
+                 "with oracle. a key of --policy oracle or --oracle-agreement (oracle.unseen_margin=0.25); "
                  "repeatable")
       ->take_all();
   app.add_option("--dwa-config", dwa_config_path,
@@ -104,6 +104,10 @@ int main(int argc, char** argv) {
                "audit every step's costmap against the simulator's ground truth: the true obstacle cells near "
                "the robot shown as obstacle, unknown or free, by whether the camera had them in view for 3 "
                "frames, and the same for each collision (docs/results.md)");
+  app.add_flag("--oracle-agreement", oracle_agreement,
+               "ask the oracle (the ground-truth planner, with any oracle. keys of --set) for its action at every "
+               "step beside the policy, which still drives, and report how often the two agree, by the robot's "
+               "clearance");
   app.add_flag("--strict", strict, "refuse a scenario file whose goal no path reaches (default: a warning)");
   try {
     app.parse(argc, argv);
@@ -141,7 +145,8 @@ int main(int argc, char** argv) {
         const std::string prefix = env_key ? "env." : "oracle.";
         const std::size_t eq = a.find('=');
         if (eq == std::string::npos) throw nav::Error("--set '" + a + "': expected " + prefix + "key=value");
-        if (oracle_key && policy_name != "oracle") throw nav::Error("--set " + a + ": oracle keys need --policy oracle");
+        if (oracle_key && policy_name != "oracle" && !oracle_agreement)
+          throw nav::Error("--set " + a + ": oracle keys need --policy oracle or --oracle-agreement");
         try {
           core::keys::assign(env_key ? env_sets : oracle_sets, a.substr(prefix.size(), eq - prefix.size()),
                              a.substr(eq + 1));
@@ -263,7 +268,8 @@ int main(int argc, char** argv) {
     if (!traj_dir.empty() && rank0) fs::create_directories(traj_dir);
 
     std::vector<nav::Metrics> all;
-    std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines, perception_lines;
+    std::vector<std::string> collision_lines, fallback_lines, scan_lines, speed_lines, perception_lines,
+        agreement_lines;
     std::string failures_csv = "scenario,seed,outcome,steps,obstacle,type,elevated,costmap,driver,fallback_steps,tracker_steps,goal_distance_m\n";
     const bool tty = !quiet && ::isatty(2);
     for (const auto& t : targets) {
@@ -272,6 +278,7 @@ int main(int argc, char** argv) {
       opt.first_seed = seed;
       opt.threads = threads;
       opt.perception_report = perception_report;
+      if (oracle_agreement) opt.oracle_agreement = nav::OracleConfig::fromYaml(oracle_sets);
       if (!quiet) {
         opt.progress = [&](int done, int total) {
           if (tty) {
@@ -343,6 +350,11 @@ int main(int argc, char** argv) {
         nav::PerceptionReport report;
         for (const auto& r : results) report.add(r.perception);
         perception_lines.push_back(nav::perceptionReportText(t.label, report));
+      }
+      if (oracle_agreement) {
+        nav::OracleAgreement agreement;
+        for (const auto& r : results) agreement.add(r.agreement);
+        agreement_lines.push_back(nav::oracleAgreementText(t.label, agreement));
       }
       if (!causes.empty())
         collision_lines.push_back(t.label + ": " + nav::collisionLine(nav::summarizeCollisions(causes)));
@@ -461,6 +473,10 @@ int main(int argc, char** argv) {
       std::cout << "the costmap against the ground truth (cell-steps within 0.5 m of the robot; collisions by the "
                    "strongest state under the robot):\n";
       for (const auto& l : perception_lines) std::cout << l;
+    }
+    if (!agreement_lines.empty()) {
+      std::cout << "the policy's action against the oracle's at the same state (by the robot's clearance):\n";
+      for (const auto& l : agreement_lines) std::cout << "  " << l << "\n";
     }
     if (!failures_path.empty()) core::writeFileAtomically<nav::Error>(failures_path, failures_csv);
     if (!json_path.empty()) core::writeFileAtomically<nav::Error>(json_path, nav::metricsJson(all));

@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstdio>
@@ -116,20 +117,22 @@ int main(int argc, char** argv) {
       const double eta = p.steps_per_s > 0 ? (p.total_env_steps - p.env_steps) / p.steps_per_s : -1;
       char best[32] = "-";
       if (p.best_eval_success >= 0) std::snprintf(best, sizeof best, "%.0f%%", 100 * p.best_eval_success);
+      char fit[32] = "";  // the greedy action's agreement with the teacher's labels in recent updates
+      if (!std::isnan(p.teacher_fit)) std::snprintf(fit, sizeof fit, " fit %.0f%%", 100 * p.teacher_fit);
       if (tty) {
         const int width = 24, filled = static_cast<int>(frac * width);
-        std::fprintf(stderr, "\r[%.*s%*s] %5.1f%% %lld/%lld steps  ep %lld  L%d  SR %3.0f%%  eps %.2f  loss %.3g  "
+        std::fprintf(stderr, "\r[%.*s%*s] %5.1f%% %lld/%lld steps  ep %lld  L%d  SR %3.0f%%  eps %.2f  loss %.3g%s  "
                      "eval %s  %.0f st/s  ETA %s ",
                      filled, "########################", width - filled, "", 100 * frac,
                      static_cast<long long>(p.env_steps), static_cast<long long>(p.total_env_steps),
                      static_cast<long long>(p.episodes), p.level, 100 * p.recent_success, p.epsilon, p.loss,
-                     best, p.steps_per_s, clock(eta).c_str());
+                     fit, best, p.steps_per_s, clock(eta).c_str());
       } else if (p.wall_s - last_line >= 30 || p.env_steps >= p.total_env_steps) {
         std::fprintf(stderr, "steps %lld/%lld (%.1f%%) episodes %lld updates %lld level %d SR %.0f%% eps %.2f "
-                     "loss %.3g best-eval %s %.0f steps/s wall %s ETA %s\n",
+                     "loss %.3g%s best-eval %s %.0f steps/s wall %s ETA %s\n",
                      static_cast<long long>(p.env_steps), static_cast<long long>(p.total_env_steps), 100 * frac,
                      static_cast<long long>(p.episodes), static_cast<long long>(p.updates), p.level,
-                     100 * p.recent_success, p.epsilon, p.loss, best, p.steps_per_s, clock(p.wall_s).c_str(),
+                     100 * p.recent_success, p.epsilon, p.loss, fit, best, p.steps_per_s, clock(p.wall_s).c_str(),
                      clock(eta).c_str());
         last_line = p.wall_s;
       }

@@ -46,13 +46,15 @@ double DqnConfig::marginWeight(std::int64_t updates) const {
 }
 
 template <typename S>
-S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq, int* labelled) {
+S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq, int* labelled,
+                  int* agreed) {
   const Eigen::Index A = q.rows(), B = q.cols();
   if (static_cast<Eigen::Index>(teacher.size()) != B)
     throw ShapeError("largeMarginLoss: " + std::to_string(teacher.size()) + " labels for " + std::to_string(B) +
                      " columns");
   dq.setZero(A, B);
   if (labelled) *labelled = 0;
+  if (agreed) *agreed = 0;
   if (B == 0) return S(0);
   S sum = 0;
   const S inv = S(1) / static_cast<S>(B);
@@ -61,7 +63,7 @@ S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin,
     if (e == -1) continue;
     if (e < -1 || e >= A)
       throw Error("largeMarginLoss: teacher action " + std::to_string(e) + " outside [-1, " + std::to_string(A) + ")");
-    Eigen::Index best = 0;
+    Eigen::Index best = 0, greedy = 0;
     S best_v = q(0, b) + (e == 0 ? S(0) : margin);
     for (Eigen::Index a = 1; a < A; ++a) {
       const S v = q(a, b) + (a == e ? S(0) : margin);
@@ -69,7 +71,9 @@ S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin,
         best_v = v;
         best = a;
       }
+      if (q(a, b) > q(greedy, b)) greedy = a;
     }
+    if (agreed && greedy == e) ++*agreed;
     sum += best_v - q(e, b);
     if (best != e) {
       dq(best, b) += inv;
@@ -80,8 +84,9 @@ S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin,
   return sum * inv;
 }
 
-template float largeMarginLoss<float>(const Matrix<float>&, const std::vector<int>&, float, Matrix<float>&, int*);
-template double largeMarginLoss<double>(const Matrix<double>&, const std::vector<int>&, double, Matrix<double>&, int*);
+template float largeMarginLoss<float>(const Matrix<float>&, const std::vector<int>&, float, Matrix<float>&, int*, int*);
+template double largeMarginLoss<double>(const Matrix<double>&, const std::vector<int>&, double, Matrix<double>&, int*,
+                                         int*);
 
 namespace {
 ReplayConfig replayConfigOf(const DqnConfig& c) {
@@ -240,7 +245,7 @@ UpdateStats DqnAgent::update() {
     teacher_.resize(static_cast<std::size_t>(B));
     for (int b = 0; b < B; ++b) teacher_[static_cast<std::size_t>(b)] = batch_[static_cast<std::size_t>(b)].teacher;
     st.margin_loss = largeMarginLoss<float>(ws_cur_.out, teacher_, static_cast<float>(config_.margin), dq_margin_,
-                                            &st.labelled);
+                                            &st.labelled, &st.agreed);
     if (st.labelled > 0) {
       st.loss += margin_weight * st.margin_loss;
       dq_ += static_cast<float>(margin_weight) * dq_margin_;

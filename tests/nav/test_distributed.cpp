@@ -39,6 +39,8 @@ void expectSame(const EpisodeResult& a, const EpisodeResult& b) {
   }
   EXPECT_EQ(a.perception.cells, b.perception.cells);
   EXPECT_EQ(a.perception.collisions, b.perception.collisions);
+  EXPECT_EQ(a.agreement.steps, b.agreement.steps);
+  EXPECT_EQ(a.agreement.agreed, b.agreement.agreed);
 }
 
 std::vector<EpisodeResult> greedyEpisodes(int episodes, int shard = 0, int shards = 1) {
@@ -49,6 +51,7 @@ std::vector<EpisodeResult> greedyEpisodes(int episodes, int shard = 0, int shard
   opt.first_seed = 1000;
   opt.threads = 1;
   opt.perception_report = true;
+  opt.oracle_agreement = OracleConfig{};
   opt.shard = shard;
   opt.shards = shards;
   return runEpisodes(env, GreedyGoalPolicy(), opt);
@@ -59,6 +62,7 @@ TEST(Distributed, EpisodeResultsCrossAsTheyAre) {
   int collisions = 0;
   for (const auto& r : results) collisions += r.cause.has_value();
   ASSERT_GT(collisions, 0);  // the collision's cause crosses too
+  ASSERT_GT(results[0].agreement.steps[0] + results[0].agreement.steps[1] + results[0].agreement.steps[2], 0);
   const auto back = distributed::unpackResults(distributed::packResults(results));
   ASSERT_EQ(back.size(), results.size());
   for (std::size_t i = 0; i < results.size(); ++i) expectSame(results[i], back[i]);
@@ -109,6 +113,7 @@ TEST(Distributed, OneProcessIsAWorldOfOne) {
   opt.first_seed = 1000;
   opt.threads = 1;
   opt.perception_report = true;
+  opt.oracle_agreement = OracleConfig{};
   const auto a = distributed::runEpisodesSharded(comm, env, GreedyGoalPolicy(), opt);
   const auto b = greedyEpisodes(2);
   ASSERT_EQ(a.size(), b.size());

@@ -176,5 +176,40 @@ TEST(Oracle, ReachesTheGoalOnTheThreeFamilies) {
   }
 }
 
+// The evaluation's oracle beside the policy: the oracle agrees with itself at every step; the
+// straight-to-goal policy, blind to the desks, does not; the steps fall into clearance bins.
+TEST(Oracle, AgreementBesideThePolicyCountsEveryStep) {
+  EXPECT_EQ(OracleAgreement::bin(0.0), 0);
+  EXPECT_EQ(OracleAgreement::bin(0.149), 0);
+  EXPECT_EQ(OracleAgreement::bin(0.15), 1);
+  EXPECT_EQ(OracleAgreement::bin(0.299), 1);
+  EXPECT_EQ(OracleAgreement::bin(0.3), 2);
+  EXPECT_EQ(OracleAgreement::bin(-0.1), 0);
+  sim::EnvConfig config;
+  config.scenario.family = sim::Family::Office;
+  EvalOptions options;
+  options.episodes = 3;
+  options.first_seed = 1000;
+  options.threads = 1;
+  options.oracle_agreement = OracleConfig{};
+  auto total = [](const std::array<std::int64_t, OracleAgreement::kBins>& v) { return v[0] + v[1] + v[2]; };
+  for (const auto& r : runEpisodes(config, OraclePolicy{}, options)) {
+    EXPECT_EQ(total(r.agreement.steps), r.steps);
+    EXPECT_EQ(r.agreement.agreed, r.agreement.steps);
+  }
+  OracleAgreement greedy;
+  long long steps = 0;
+  for (const auto& r : runEpisodes(config, GreedyGoalPolicy{}, options)) {
+    greedy.add(r.agreement);
+    steps += r.steps;
+  }
+  EXPECT_EQ(total(greedy.steps), steps);
+  EXPECT_LT(total(greedy.agreed), steps);
+  EXPECT_GT(total(greedy.agreed), 0);
+  const std::string text = oracleAgreementText("office", greedy);
+  EXPECT_EQ(text.rfind("office: ", 0), 0u) << text;
+  EXPECT_NE(text.find("clearance under 0.15 m"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace drqn::nav

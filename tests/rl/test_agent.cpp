@@ -237,6 +237,22 @@ TEST(DqnAgentMargin, ValuesByHand) {
   EXPECT_THROW(largeMarginLoss<float>(qb, {0, 1}, 0.8f, dqb), ShapeError);
 }
 
+TEST(DqnAgentMargin, CountsTheLabelsTheGreedyActionMatches) {
+  Matrix<float> q(3, 4), dq;
+  q << 1, 3, 2, 2,  //
+      2, 2, 2, 2,   //
+      0.5f, 0, 1, 9;
+  int n = -1, agreed = -1;
+  // column 0: greedy 1, label 0; column 1: greedy 0 = label (leading by less than the margin);
+  // column 2: a tie between 0 and 1 goes to 0, label 1; column 3: unlabelled
+  largeMarginLoss<float>(q, {0, 0, 1, -1}, 0.8f, dq, &n, &agreed);
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(agreed, 1);
+  largeMarginLoss<float>(q, {1, 0, 0, 2}, 0.8f, dq, &n, &agreed);
+  EXPECT_EQ(n, 4);
+  EXPECT_EQ(agreed, 4);
+}
+
 TEST(DqnAgentMargin, GradientMatchesCentralDifferences) {
   using drqn::rl::test::Md;
   Rng rng(21);

@@ -54,3 +54,13 @@ TEST(CliErrors, AnUnreachableGoalIsAWarningAndUnderStrictARefusal) {
   EXPECT_EQ(open.exit_code, 0) << open.output;
   EXPECT_EQ(open.output.find("warning"), std::string::npos) << open.output;
 }
+
+TEST(CliErrors, OracleKeysNeedTheOracle) {
+  const std::string eval = kEval + " --policy greedy --controller none --scenario office --episodes 1 --quiet";
+  expectRefusal(eval + " --set oracle.lookahead=0.5", "oracle keys need --policy oracle or --oracle-agreement");
+  const auto beside = run(eval + " --oracle-agreement --set oracle.lookahead=0.5");
+  EXPECT_EQ(beside.exit_code, 0) << beside.output;
+  EXPECT_NE(beside.output.find("the policy's action against the oracle's at the same state"), std::string::npos)
+      << beside.output;
+  EXPECT_NE(beside.output.find("  office: "), std::string::npos) << beside.output;
+}

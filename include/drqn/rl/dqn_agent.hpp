@@ -63,6 +63,7 @@ struct UpdateStats {
   double mean_q = 0;     ///< mean Q(s, a) of the sampled actions
   double margin_loss = 0;  ///< large-margin loss J_E averaged over the batch (0 when its weight is 0)
   int labelled = 0;        ///< samples of the batch with a teacher label (counted when the weight is > 0)
+  int agreed = 0;          ///< of those, the ones whose greedy action (before the step) is the teacher's
 };
 
 /// DQfD large-margin loss over the labelled columns of q (A, B), averaged over all B columns:
@@ -70,11 +71,12 @@ struct UpdateStats {
 /// (teacher_b = −1: no label, no loss). Writes dL/dq into dq (A, B): +1/B at the maximising
 /// action, −1/B at the teacher's (nothing when the teacher's action is the maximiser, i.e. it
 /// leads every other action by at least the margin). Ties go to the lowest action index.
-/// `labelled` (optional) receives the number of labelled columns. Throws ShapeError when
+/// `labelled` (optional) receives the number of labelled columns, `agreed` (optional) the number
+/// of those whose greedy action (argmax q, ties to the lowest index) is the teacher's. Throws ShapeError when
 /// teacher.size() != B and Error for a label outside [−1, A).
 template <typename S>
 S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq,
-                  int* labelled = nullptr);
+                  int* labelled = nullptr, int* agreed = nullptr);
 
 /// The learning agent. Typical loop (the driver's):
 ///   agent.beginEpisode(f0);

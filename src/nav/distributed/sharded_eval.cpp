@@ -29,6 +29,7 @@ std::vector<std::uint8_t> packResults(const std::vector<EpisodeResult>& results)
     }
     w.put(r.perception.cells);
     w.put(r.perception.collisions);
+    w.put(r.agreement.steps), w.put(r.agreement.agreed);
   }
   return std::move(w.bytes);
 }
@@ -59,6 +60,8 @@ std::vector<EpisodeResult> unpackResults(const std::vector<std::uint8_t>& bytes)
     }
     r.perception.cells = rd.get<decltype(r.perception.cells)>();
     r.perception.collisions = rd.get<decltype(r.perception.collisions)>();
+    r.agreement.steps = rd.get<decltype(r.agreement.steps)>();
+    r.agreement.agreed = rd.get<decltype(r.agreement.agreed)>();
   }
   if (!rd.atEnd()) throw std::runtime_error("results message: longer than its contents");
   return out;

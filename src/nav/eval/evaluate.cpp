@@ -30,6 +30,30 @@ int EpisodeResult::trackerSteps() const {
   return n;
 }
 
+int OracleAgreement::bin(double clearance_m) {
+  int b = 0;
+  while (b < kBins - 1 && clearance_m >= kEdges[b]) ++b;
+  return b;
+}
+
+void OracleAgreement::add(const OracleAgreement& other) {
+  for (int b = 0; b < kBins; ++b) steps[b] += other.steps[b], agreed[b] += other.agreed[b];
+}
+
+std::string oracleAgreementText(const std::string& scenario, const OracleAgreement& g) {
+  auto share = [](std::int64_t k, std::int64_t n) {
+    char buf[48];
+    if (n == 0) return std::string("-");
+    std::snprintf(buf, sizeof buf, "%.1f %% of %lld", 100.0 * static_cast<double>(k) / static_cast<double>(n),
+                  static_cast<long long>(n));
+    return std::string(buf);
+  };
+  std::int64_t n = 0, k = 0;
+  for (int b = 0; b < OracleAgreement::kBins; ++b) n += g.steps[b], k += g.agreed[b];
+  return scenario + ": " + share(k, n) + " steps; clearance under 0.15 m " + share(g.agreed[0], g.steps[0]) +
+         ", 0.15-0.3 m " + share(g.agreed[1], g.steps[1]) + ", 0.3 m and over " + share(g.agreed[2], g.steps[2]);
+}
+
 Metrics summarize(const std::string& scenario, const std::vector<EpisodeResult>& episodes) {
   Metrics m;
   m.scenario = scenario;
@@ -59,7 +83,8 @@ Metrics summarize(const std::string& scenario, const std::vector<EpisodeResult>&
 
 namespace {
 
-EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, PerceptionAuditor* auditor) {
+EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, PerceptionAuditor* auditor,
+                     OraclePolicy* oracle_beside) {
   EpisodeResult r;
   r.seed = seed;
   sim::Observation obs = env.reset(seed);
@@ -68,6 +93,10 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, Percepti
   if (auto* oracle = dynamic_cast<OraclePolicy*>(&policy)) oracle->attach(&env);
   policy.reset();
   if (auditor) auditor->reset();
+  if (oracle_beside) {
+    oracle_beside->attach(&env);
+    oracle_beside->reset();
+  }
   const int rows = env.costmap().rows(), cols = env.costmap().cols();
   const std::size_t cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   double last_w = 0.0;
@@ -76,6 +105,11 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, Percepti
       auditor->observe(env.world().primitives(), env.pose(), obs.maps.data() + obs.maps.size() - cells, rows, cols);
     policy.sense(env.costmap());
     const int a = policy.act(obs);
+    if (oracle_beside) {
+      const int bin = OracleAgreement::bin(oracle_beside->clearanceAt(env.pose().x_m, env.pose().y_m));
+      ++r.agreement.steps[static_cast<std::size_t>(bin)];
+      r.agreement.agreed[static_cast<std::size_t>(bin)] += oracle_beside->act(obs) == a;
+    }
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);
     r.drivers.push_back(policy.driver());
@@ -131,10 +165,12 @@ std::vector<EpisodeResult> runEpisodes(const sim::EnvConfig& env_config, const P
       std::unique_ptr<Policy> own = policy.clone();
       std::optional<PerceptionAuditor> auditor;
       if (options.perception_report) auditor.emplace(env_config);
+      std::optional<OraclePolicy> oracle;
+      if (options.oracle_agreement) oracle.emplace(*options.oracle_agreement);
       for (int k = next++; k < mine; k = next++) {
         const int i = options.shard + k * options.shards;
         results[static_cast<std::size_t>(i)] = runOne(env, *own, options.first_seed + static_cast<std::uint64_t>(i),
-                                                      auditor ? &*auditor : nullptr);
+                                                      auditor ? &*auditor : nullptr, oracle ? &*oracle : nullptr);
         std::lock_guard<std::mutex> lock(mutex);
         ++finished;
         if (options.progress) options.progress(finished, mine);

@@ -128,6 +128,10 @@ void Trainer::dqnUpdate() {
   const rl::UpdateStats st = agent_->update();
   loss_sum_ += st.loss, q_sum_ += st.mean_q, ++loss_count_;
   last_loss_ = st.loss;
+  if (st.labelled > 0) {
+    const double fit = static_cast<double>(st.agreed) / st.labelled;
+    teacher_fit_ = std::isnan(teacher_fit_) ? fit : teacher_fit_ + 0.01 * (fit - teacher_fit_);
+  }
   update_debt_ -= 1.0;
 }
 
@@ -175,6 +179,7 @@ Progress Trainer::progress() const {
   p.recent_success = count ? static_cast<double>(sum) / count : 0.0;
   p.epsilon = epsilon();
   p.loss = last_loss_;
+  p.teacher_fit = teacher_fit_;
   p.wall_s = wall_offset_s_ + (nowSeconds() - start_wall_);
   p.best_eval_success = evals_.empty() ? -1.0 : 0.0;
   for (const auto& e : evals_) p.best_eval_success = std::max(p.best_eval_success, e.metrics.success_rate);

@@ -5,9 +5,11 @@
 #include "drqn/nav/eval/collision.hpp"
 #include "drqn/nav/eval/perception_report.hpp"
 #include "drqn/nav/control/policy.hpp"
+#include "drqn/nav/train/oracle.hpp"
 #include "drqn/sim/env.hpp"
 #include "drqn/sim/scenario.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -15,6 +17,22 @@
 #include <vector>
 
 namespace drqn::nav {
+
+/// How often the evaluated policy chose the action the oracle (nav::OraclePolicy, a planner on
+/// the ground truth) would have chosen at the same state, by the robot's clearance then.
+struct OracleAgreement {
+  static constexpr int kBins = 3;
+  /// m: under 0.15, 0.15–0.3, 0.3 and over (the oracle grid's clearance, exact up to oracle.soft + a cell)
+  static constexpr double kEdges[kBins - 1] = {0.15, 0.3};
+  std::array<std::int64_t, kBins> steps{};   ///< steps per clearance bin
+  std::array<std::int64_t, kBins> agreed{};  ///< of those, the ones whose action was the oracle's
+  /// The bin of a clearance (m).
+  static int bin(double clearance_m);
+  void add(const OracleAgreement& other);
+};
+
+/// One line per scenario: the share of steps agreeing, overall and per clearance bin.
+std::string oracleAgreementText(const std::string& scenario, const OracleAgreement& agreement);
 
 /// One evaluated episode.
 struct EpisodeResult {
@@ -37,6 +55,8 @@ struct EpisodeResult {
   std::optional<CollisionCause> cause;  ///< set for a collision
   /// The costmap against the ground truth (EvalOptions::perception_report; zero otherwise).
   PerceptionReport perception;
+  /// The policy against the oracle at every step (EvalOptions::oracle_agreement; zero otherwise).
+  OracleAgreement agreement;
 };
 
 /// Metrics of one scenario family or file (DESIGN.md). Rates are fractions in [0, 1].
@@ -61,6 +81,9 @@ struct EvalOptions {
   int threads = 2;
   /// Audit each step's costmap against the simulator's ground truth (EpisodeResult::perception).
   bool perception_report = false;
+  /// Ask an oracle with these parameters for its action at every step, beside the policy
+  /// (EpisodeResult::agreement); it does not drive.
+  std::optional<OracleConfig> oracle_agreement;
   /// Runs only the episodes i with i % shards == shard (one rank's share of a sharded
   /// evaluation); the others stay default-constructed in the result.
   int shard = 0;

@@ -68,6 +68,9 @@ struct Progress {
   double recent_success = 0.0;  ///< over the curriculum window at this level
   double epsilon = 0.0, loss = 0.0, steps_per_s = 0.0, wall_s = 0.0;
   double best_eval_success = -1.0;
+  /// Share of the teacher's labels that the online network's greedy action matched in recent
+  /// updates (a moving average over about 100 updates); NaN without labels.
+  double teacher_fit = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Trainer {
@@ -167,6 +170,7 @@ class Trainer {
   double loss_sum_ = 0.0, q_sum_ = 0.0;
   int loss_count_ = 0;
   double last_loss_ = 0.0;
+  double teacher_fit_ = std::numeric_limits<double>::quiet_NaN();  // Progress::teacher_fit (not checkpointed)
   double wall_offset_s_ = 0.0;  ///< wall time of earlier runs of this directory
   double start_wall_ = 0.0;
   std::int64_t next_eval_ = 0, next_checkpoint_ = 0;
