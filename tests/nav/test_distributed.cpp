@@ -41,6 +41,7 @@ void expectSame(const EpisodeResult& a, const EpisodeResult& b) {
   EXPECT_EQ(a.perception.collisions, b.perception.collisions);
   EXPECT_EQ(a.agreement.steps, b.agreement.steps);
   EXPECT_EQ(a.agreement.agreed, b.agreement.agreed);
+  EXPECT_EQ(a.agreement.near, b.agreement.near);
 }
 
 std::vector<EpisodeResult> greedyEpisodes(int episodes, int shard = 0, int shards = 1) {

@@ -185,6 +185,13 @@ TEST(Oracle, AgreementBesideThePolicyCountsEveryStep) {
   EXPECT_EQ(OracleAgreement::bin(0.299), 1);
   EXPECT_EQ(OracleAgreement::bin(0.3), 2);
   EXPECT_EQ(OracleAgreement::bin(-0.1), 0);
+  EXPECT_TRUE(OracleAgreement::nearlyEqual(7 + 3, 7 + 3));
+  EXPECT_TRUE(OracleAgreement::nearlyEqual(7 + 3, 7 + 4));
+  EXPECT_TRUE(OracleAgreement::nearlyEqual(7 + 3, 7 + 2));
+  EXPECT_FALSE(OracleAgreement::nearlyEqual(7 + 3, 7 + 5));
+  EXPECT_FALSE(OracleAgreement::nearlyEqual(7 + 3, 14 + 3));  // another speed
+  EXPECT_FALSE(OracleAgreement::nearlyEqual(6, 7));           // the fastest left turn of one speed, the
+                                                              // fastest right of the next
   sim::EnvConfig config;
   config.scenario.family = sim::Family::Office;
   EvalOptions options;
@@ -196,6 +203,7 @@ TEST(Oracle, AgreementBesideThePolicyCountsEveryStep) {
   for (const auto& r : runEpisodes(config, OraclePolicy{}, options)) {
     EXPECT_EQ(total(r.agreement.steps), r.steps);
     EXPECT_EQ(r.agreement.agreed, r.agreement.steps);
+    EXPECT_EQ(r.agreement.near, r.agreement.steps);
   }
   OracleAgreement greedy;
   long long steps = 0;
@@ -206,6 +214,8 @@ TEST(Oracle, AgreementBesideThePolicyCountsEveryStep) {
   EXPECT_EQ(total(greedy.steps), steps);
   EXPECT_LT(total(greedy.agreed), steps);
   EXPECT_GT(total(greedy.agreed), 0);
+  EXPECT_GE(total(greedy.near), total(greedy.agreed));
+  EXPECT_LE(total(greedy.near), steps);
   const std::string text = oracleAgreementText("office", greedy);
   EXPECT_EQ(text.rfind("office: ", 0), 0u) << text;
   EXPECT_NE(text.find("clearance under 0.15 m"), std::string::npos) << text;

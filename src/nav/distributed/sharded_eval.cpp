@@ -29,7 +29,7 @@ std::vector<std::uint8_t> packResults(const std::vector<EpisodeResult>& results)
     }
     w.put(r.perception.cells);
     w.put(r.perception.collisions);
-    w.put(r.agreement.steps), w.put(r.agreement.agreed);
+    w.put(r.agreement.steps), w.put(r.agreement.agreed), w.put(r.agreement.near);
   }
   return std::move(w.bytes);
 }
@@ -62,6 +62,7 @@ std::vector<EpisodeResult> unpackResults(const std::vector<std::uint8_t>& bytes)
     r.perception.collisions = rd.get<decltype(r.perception.collisions)>();
     r.agreement.steps = rd.get<decltype(r.agreement.steps)>();
     r.agreement.agreed = rd.get<decltype(r.agreement.agreed)>();
+    r.agreement.near = rd.get<decltype(r.agreement.near)>();
   }
   if (!rd.atEnd()) throw std::runtime_error("results message: longer than its contents");
   return out;

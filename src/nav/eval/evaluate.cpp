@@ -36,22 +36,30 @@ int OracleAgreement::bin(double clearance_m) {
   return b;
 }
 
+bool OracleAgreement::nearlyEqual(int a, int b) {
+  const int turns = static_cast<int>(perception::kAngularVelocities.size());
+  return a / turns == b / turns && std::abs(a % turns - b % turns) <= 1;
+}
+
 void OracleAgreement::add(const OracleAgreement& other) {
-  for (int b = 0; b < kBins; ++b) steps[b] += other.steps[b], agreed[b] += other.agreed[b];
+  for (int b = 0; b < kBins; ++b) steps[b] += other.steps[b], agreed[b] += other.agreed[b], near[b] += other.near[b];
 }
 
 std::string oracleAgreementText(const std::string& scenario, const OracleAgreement& g) {
-  auto share = [](std::int64_t k, std::int64_t n) {
-    char buf[48];
+  // "k % (near j %) of n"
+  auto share = [](std::int64_t k, std::int64_t j, std::int64_t n) {
+    char buf[64];
     if (n == 0) return std::string("-");
-    std::snprintf(buf, sizeof buf, "%.1f %% of %lld", 100.0 * static_cast<double>(k) / static_cast<double>(n),
-                  static_cast<long long>(n));
+    const double d = static_cast<double>(n);
+    std::snprintf(buf, sizeof buf, "%.1f %% (near %.1f %%) of %lld", 100.0 * static_cast<double>(k) / d,
+                  100.0 * static_cast<double>(j) / d, static_cast<long long>(n));
     return std::string(buf);
   };
-  std::int64_t n = 0, k = 0;
-  for (int b = 0; b < OracleAgreement::kBins; ++b) n += g.steps[b], k += g.agreed[b];
-  return scenario + ": " + share(k, n) + " steps; clearance under 0.15 m " + share(g.agreed[0], g.steps[0]) +
-         ", 0.15-0.3 m " + share(g.agreed[1], g.steps[1]) + ", 0.3 m and over " + share(g.agreed[2], g.steps[2]);
+  std::int64_t n = 0, k = 0, j = 0;
+  for (int b = 0; b < OracleAgreement::kBins; ++b) n += g.steps[b], k += g.agreed[b], j += g.near[b];
+  return scenario + ": " + share(k, j, n) + " steps; clearance under 0.15 m " +
+         share(g.agreed[0], g.near[0], g.steps[0]) + ", 0.15-0.3 m " + share(g.agreed[1], g.near[1], g.steps[1]) +
+         ", 0.3 m and over " + share(g.agreed[2], g.near[2], g.steps[2]);
 }
 
 Metrics summarize(const std::string& scenario, const std::vector<EpisodeResult>& episodes) {
@@ -108,7 +116,9 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, Percepti
     if (oracle_beside) {
       const int bin = OracleAgreement::bin(oracle_beside->clearanceAt(env.pose().x_m, env.pose().y_m));
       ++r.agreement.steps[static_cast<std::size_t>(bin)];
-      r.agreement.agreed[static_cast<std::size_t>(bin)] += oracle_beside->act(obs) == a;
+      const int o = oracle_beside->act(obs);
+      r.agreement.agreed[static_cast<std::size_t>(bin)] += o == a;
+      r.agreement.near[static_cast<std::size_t>(bin)] += OracleAgreement::nearlyEqual(o, a);
     }
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);

@@ -26,12 +26,18 @@ struct OracleAgreement {
   static constexpr double kEdges[kBins - 1] = {0.15, 0.3};
   std::array<std::int64_t, kBins> steps{};   ///< steps per clearance bin
   std::array<std::int64_t, kBins> agreed{};  ///< of those, the ones whose action was the oracle's
+  /// the ones whose action had the oracle's speed and a turn rate at most one step from its
+  /// (the agreed ones included)
+  std::array<std::int64_t, kBins> near{};
+  /// Whether two actions have the same speed and turn rates at most one table step apart.
+  static bool nearlyEqual(int a, int b);
   /// The bin of a clearance (m).
   static int bin(double clearance_m);
   void add(const OracleAgreement& other);
 };
 
-/// One line per scenario: the share of steps agreeing, overall and per clearance bin.
+/// One line per scenario: the share of steps agreeing (and nearly agreeing), overall and per
+/// clearance bin.
 std::string oracleAgreementText(const std::string& scenario, const OracleAgreement& agreement);
 
 /// One evaluated episode.
