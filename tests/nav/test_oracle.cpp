@@ -1,5 +1,6 @@
 #include "drqn/nav/train/oracle.hpp"
 
+#include "drqn/core/math.hpp"
 #include "drqn/nav/eval/evaluate.hpp"
 
 #include <gtest/gtest.h>
@@ -20,6 +21,33 @@ sim::Scenario emptyRoom() {
   s.start_x_m = -2.0;
   s.goal_x_m = 2.0;
   return s;
+}
+
+// emptyRoom() with a wall across it at x = 0, from y = -3 to 2: the gap is y in (2, 3).
+sim::Scenario gapRoom() {
+  sim::Scenario s = emptyRoom();
+  sim::ObstacleSpec wall;
+  wall.type = sim::ObstacleType::Box;
+  wall.y_m = -0.5;
+  wall.size_x_m = 0.2;
+  wall.size_y_m = 5.0;
+  wall.height_m = 1.0;
+  s.obstacles.push_back(wall);
+  return s;
+}
+
+// Lets the oracle drive from `obs` for up to 400 steps: whether it reached the goal (a collision
+// fails the test).
+bool drivesToTheGoal(sim::Env& env, OraclePolicy& oracle, sim::Observation obs) {
+  for (int k = 0; k < 400; ++k) {
+    const sim::StepResult r = env.step(oracle.act(obs));
+    obs = r.observation;
+    if (r.terminated || r.truncated) {
+      EXPECT_FALSE(r.info.collision) << "step " << k;
+      return r.info.success;
+    }
+  }
+  return false;
 }
 
 TEST(Oracle, ActWithoutAnEnvironmentIsAnError) {
@@ -56,17 +84,8 @@ TEST(Oracle, FieldInTheOpenIsTheDistanceToTheGoal) {
 // A wall across the room with a 1 m gap at y = 2: the field at the start is at least the length
 // of the shortest way through the gap's centre, and the cells of the wall are blocked.
 TEST(Oracle, FieldGoesThroughTheGap) {
-  sim::Scenario s = emptyRoom();
-  sim::ObstacleSpec wall;
-  wall.type = sim::ObstacleType::Box;
-  wall.x_m = 0.0;
-  wall.y_m = -0.5;
-  wall.size_x_m = 0.2;
-  wall.size_y_m = 5.0;  // y from -3 to 2: the gap is y in (2, 3)
-  wall.height_m = 1.0;
-  s.obstacles.push_back(wall);
   sim::Env env;
-  env.reset(s, 1);
+  env.reset(gapRoom(), 1);
   OraclePolicy oracle;
   oracle.attach(&env);
   oracle.reset();
@@ -76,18 +95,39 @@ TEST(Oracle, FieldGoesThroughTheGap) {
   EXPECT_GE(oracle.costToGo(-2.0, 0.0), through_gap - 0.05);
   EXPECT_LE(oracle.costToGo(-2.0, 0.0), 2.0 * through_gap);
   // Driven, it goes through the gap to the goal without touching the wall.
-  sim::Observation obs = env.observation();
-  bool success = false;
-  for (int k = 0; k < 400; ++k) {
-    const sim::StepResult r = env.step(oracle.act(obs));
-    obs = r.observation;
-    if (r.terminated || r.truncated) {
-      success = r.info.success;
-      EXPECT_FALSE(r.info.collision) << "step " << k;
-      break;
-    }
+  EXPECT_TRUE(drivesToTheGoal(env, oracle, env.observation()));
+}
+
+// The wall with the gap of FieldGoesThroughTheGap behind the robot at the start: planned on what
+// the costmap has shown, the field at the start is the open room's; once the robot has turned on
+// the spot to face the wall, it is the way through the gap, as the all-seeing oracle's is from the
+// start; driven, it reaches the goal without touching the wall.
+TEST(Oracle, ARouteOnWhatWasShownLearnsTheWallOnceSeen) {
+  sim::Scenario s = gapRoom();
+  s.start_yaw_deg = 180.0;
+  sim::Env env;
+  sim::Observation obs = env.reset(s, 1);
+  OracleConfig seen_config;
+  seen_config.route = OracleRoute::Seen;
+  OraclePolicy truth, seen(seen_config);
+  truth.attach(&env);
+  truth.reset();
+  seen.attach(&env);
+  seen.reset();
+  const double through_gap = 2.0 * std::hypot(2.0, 2.5);
+  EXPECT_GE(truth.costToGo(-2.0, 0.0), through_gap - 0.05);
+  EXPECT_LE(seen.costToGo(-2.0, 0.0), 1.083 * 4.0 + 0.05);  // the open room's
+  EXPECT_LT(seen.clearanceAt(0.0, 0.0), 0.0);               // its held paths still know the wall
+  const int turn_left = 6;                                  // 0 m/s, +0.9 rad/s
+  ASSERT_EQ(perception::actionVelocity(turn_left).v_mps, 0.0);
+  for (int k = 0; k < 18; ++k) {
+    (void)seen.act(obs);
+    obs = env.step(turn_left).observation;
   }
-  EXPECT_TRUE(success);
+  (void)seen.act(obs);
+  EXPECT_LT(std::fabs(core::wrapAngle(env.pose().yaw_rad)), 0.3);  // facing the wall
+  EXPECT_NEAR(seen.costToGo(-2.0, 0.0), truth.costToGo(-2.0, 0.0), 0.05);
+  EXPECT_TRUE(drivesToTheGoal(env, seen, obs));
 }
 
 // A post beside the way, out of the camera's view at the start (36 degrees off the heading,
@@ -157,6 +197,9 @@ TEST(Oracle, KeysReadAndRefuseBadValues) {
   };
   EXPECT_NE(message("{unseen: 0.3}").find("oracle: unknown key 'unseen'"), std::string::npos);
   EXPECT_NE(message("{unseen_margin: -1}").find("unseen_margin"), std::string::npos);
+  EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{route: seen}")).route, OracleRoute::Seen);
+  EXPECT_EQ(OracleConfig{}.route, OracleRoute::Truth);
+  EXPECT_NE(message("{route: map}").find("route"), std::string::npos);
 }
 
 // The teacher's quality on seeds 1000-1007 of each family (tuning seeds): it reaches the goal in

@@ -57,27 +57,11 @@ void OraclePolicy::reset() {
   nx_ = std::max(1, static_cast<int>(std::ceil(s.arena.size_x_m / cell)));
   ny_ = std::max(1, static_cast<int>(std::ceil(s.arena.size_y_m / cell)));
   const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-  auto cx = [&](int i) { return x0_ + (i + 0.5) * cell; };
-  auto cy = [&](int j) { return y0_ + (j + 0.5) * cell; };
 
   // Clearance of the robot's boundary at each cell centre, beyond soft_m only as far as needed.
-  const double far = config_.soft_m + cell;
-  clearance_.assign(n, static_cast<float>(far));
-  for (const sim::Primitive& p : env_->world().primitives()) {
-    if (p.z_min_m >= body.height_m || p.z_max_m <= 0.0) continue;
-    const auto b = p.footprintBounds();
-    const double reach = body.radius_m + far;
-    const int i0 = std::max(0, static_cast<int>(std::floor((b[0] - reach - x0_) / cell)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::ceil((b[2] + reach - x0_) / cell)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((b[1] - reach - y0_) / cell)));
-    const int j1 = std::min(ny_ - 1, static_cast<int>(std::ceil((b[3] + reach - y0_) / cell)));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        float& c = clearance_[static_cast<std::size_t>(j) * nx_ + i];
-        c = std::min(c, static_cast<float>(p.footprintDistance(cx(i), cy(j)) - body.radius_m));
-      }
-    }
-  }
+  const float far = static_cast<float>(config_.soft_m + cell);
+  clearance_.assign(n, far);
+  for (const sim::Primitive& p : env_->world().primitives()) addClearance(clearance_, p);
 
   // Edge cells: inside a footprint (within half a cell of it) with a neighbour outside.
   const float inside = static_cast<float>(0.5 * cell - body.radius_m);
@@ -94,11 +78,84 @@ void OraclePolicy::reset() {
   }
   unseen_.clear();
 
+  if (config_.route == OracleRoute::Seen) {
+    const auto& parts = env_->world().primitives();
+    shown_.assign(parts.size(), 0);
+    route_clearance_.assign(n, far);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      if (parts[k].obstacle >= 0) continue;
+      shown_[k] = 1;
+      addClearance(route_clearance_, parts[k]);
+    }
+    learnShown();
+    buildField(route_clearance_);
+  } else {
+    buildField(clearance_);
+  }
+}
+
+void OraclePolicy::addClearance(std::vector<float>& grid, const sim::Primitive& p) const {
+  const perception::RobotBody& body = env_->config().robot.body;
+  const double cell = config_.cell_m;
+  if (p.z_min_m >= body.height_m || p.z_max_m <= 0.0) return;
+  const double far = config_.soft_m + cell;
+  const auto b = p.footprintBounds();
+  const double reach = body.radius_m + far;
+  const int i0 = std::max(0, static_cast<int>(std::floor((b[0] - reach - x0_) / cell)));
+  const int i1 = std::min(nx_ - 1, static_cast<int>(std::ceil((b[2] + reach - x0_) / cell)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((b[1] - reach - y0_) / cell)));
+  const int j1 = std::min(ny_ - 1, static_cast<int>(std::ceil((b[3] + reach - y0_) / cell)));
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      float& c = grid[static_cast<std::size_t>(j) * nx_ + i];
+      c = std::min(c, static_cast<float>(p.footprintDistance(x0_ + (i + 0.5) * cell, y0_ + (j + 0.5) * cell) -
+                                         body.radius_m));
+    }
+  }
+}
+
+bool OraclePolicy::learnShown() {
+  const costmap::LocalCostmap& map = env_->costmap();
+  if (!map.hasPose()) return false;
+  const auto& parts = env_->world().primitives();
+  const perception::RobotBody& body = env_->config().robot.body;
+  const core::Pose2D at = map.pose();  // the costmap is egocentric at the pose it was sensed from
+  const double c = std::cos(at.yaw_rad), s = std::sin(at.yaw_rad);
+  const double res = env_->config().costmap.resolution_m;
+  const int rows = map.rows(), cols = map.cols();
+  const std::uint8_t* cells = map.data();
+  // A part is shown when an OBSTACLE cell's centre lies within a cell of its footprint.
+  bool any = false;
+  for (int row = 0; row < rows; ++row) {
+    for (int col = 0; col < cols; ++col) {
+      if (cells[static_cast<std::size_t>(row) * cols + col] != costmap::OBSTACLE) continue;
+      // The cell's centre in the robot frame (docs/design.md, "Orientation"), then the world's.
+      const double fx = res * (0.5 * rows - row - 0.5), fy = res * (0.5 * cols - col - 0.5);
+      const double x = at.x_m + c * fx - s * fy, y = at.y_m + s * fx + c * fy;
+      for (std::size_t k = 0; k < parts.size(); ++k) {
+        const sim::Primitive& p = parts[k];
+        if (shown_[k] || p.z_min_m >= body.height_m || p.z_max_m <= 0.0) continue;
+        if (p.footprintDistance(x, y) > res) continue;
+        shown_[k] = 1;
+        addClearance(route_clearance_, p);
+        any = true;
+      }
+    }
+  }
+  return any;
+}
+
+void OraclePolicy::buildField(const std::vector<float>& clearance) {
+  const sim::Scenario& s = env_->scenario();
+  const double cell = config_.cell_m;
+  const std::size_t n = clearance.size();
+  auto cx = [&](int i) { return x0_ + (i + 0.5) * cell; };
+  auto cy = [&](int j) { return y0_ + (j + 0.5) * cell; };
   // Dijkstra from the cells around the goal; a cell costs (1 + penalty) per metre, the penalty
   // growing quadratically as its clearance falls below soft_m.
   std::vector<float> penalty(n, 0.f);
   for (std::size_t k = 0; k < n; ++k) {
-    const double short_by = std::max(0.0, config_.soft_m - clearance_[k]) / config_.soft_m;
+    const double short_by = std::max(0.0, config_.soft_m - clearance[k]) / config_.soft_m;
     penalty[k] = static_cast<float>(config_.clearance_weight * short_by * short_by);
   }
   field_.assign(n, kInf);
@@ -126,7 +183,7 @@ void OraclePolicy::reset() {
       const int ii = i + kDi[m], jj = j + kDj[m];
       if (ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
       const int q = jj * nx_ + ii;
-      if (clearance_[static_cast<std::size_t>(q)] < config_.margin_m) continue;
+      if (clearance[static_cast<std::size_t>(q)] < config_.margin_m) continue;
       const double step = (m < 4 ? cell : diag) *
                           (1.0 + 0.5 * (penalty[static_cast<std::size_t>(k)] + penalty[static_cast<std::size_t>(q)]));
       if (d + step < field_[static_cast<std::size_t>(q)]) {
@@ -278,6 +335,7 @@ int OraclePolicy::act(const perception::Observation& observation) {
   (void)observation;
   if (!env_) throw Error("oracle: no environment attached");
   if (field_.empty()) reset();
+  if (config_.route == OracleRoute::Seen && learnShown()) buildField(route_clearance_);
   const core::Pose2D pose = env_->pose();
   const double need = std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
   // The wider berth from unshown obstacles, relaxed to what the robot has now (so that some

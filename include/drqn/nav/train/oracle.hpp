@@ -21,6 +21,12 @@ class Node;
 
 namespace drqn::nav {
 
+/// What the oracle's route (its field) knows of the room.
+enum class OracleRoute {
+  Truth,  ///< every obstacle, from the start
+  Seen,   ///< the walls, and each obstacle part once the student's costmap has shown it
+};
+
 /// Parameters of the oracle (the defaults are the teacher's).
 struct OracleConfig {
   double cell_m = 0.05;            ///< resolution of the ground-truth grid
@@ -33,6 +39,10 @@ struct OracleConfig {
   /// Clearance an action's held path must keep from the edges of true obstacles that the
   /// student's costmap does not show as OBSTACLE (unknown, or missed), m; 0: all obstacles alike.
   double unseen_margin_m = 0.0;
+  /// What its field is planned on. Seen: the route is replanned whenever the costmap shows a
+  /// part not shown before (the clearance of its held paths stays the whole truth), so its choice
+  /// of way rests on what the student has been shown.
+  OracleRoute route = OracleRoute::Truth;
   void validate() const;           ///< throws Error naming the field
   /// The keys of `oracle:` in a training config and of `drqn-eval --set oracle.KEY=V`; absent
   /// keys keep their defaults; unknown keys and bad values throw Error naming them.
@@ -48,6 +58,8 @@ struct OracleConfig {
     v("horizon", c.horizon_s, "s", "how long an action is held in the clearance check");
     v("heading_weight", c.heading_weight, "m/rad", "fallback: cost of the end heading's error");
     v("unseen_margin", c.unseen_margin_m, "m", "clearance kept from obstacles the costmap does not show");
+    v.choice("route", c.route, {{"truth", OracleRoute::Truth}, {"seen", OracleRoute::Seen}},
+             "what the field is planned on: every obstacle, or the walls and the parts the costmap has shown");
   }
 };
 
@@ -80,6 +92,12 @@ class OraclePolicy : public Policy {
 
  private:
   double fieldAt(double x, double y) const;  // costToGo with blocked cells at a large finite value
+  // Lowers `grid` (per cell clearance, m) to the clearance from primitive p.
+  void addClearance(std::vector<float>& grid, const sim::Primitive& p) const;
+  // The Dijkstra field from the goal over a clearance grid.
+  void buildField(const std::vector<float>& clearance);
+  // Route Seen: marks the primitives the costmap now shows; true when any is new.
+  bool learnShown();
   double descentBearing(double x, double y) const;
   std::array<double, 2> lookaheadPoint(double x, double y, double length_m) const;
   // The lowest clearance along `action` held for horizon_s from `pose`; its end pose into `end`
@@ -98,6 +116,8 @@ class OraclePolicy : public Policy {
   std::vector<std::uint8_t> edge_;  // per cell: 1 on an obstacle's edge (inside, with a free neighbour)
   std::vector<std::array<double, 2>> unseen_;  // centres of the edge cells near the robot not shown
   std::vector<double> field_;     // per cell, m of weighted path; inf: blocked or unreachable
+  std::vector<float> route_clearance_;  // route Seen: clearance from the walls and the shown parts
+  std::vector<std::uint8_t> shown_;     // route Seen: per primitive, 1 once shown (walls: from the start)
 };
 
 }  // namespace drqn::nav
