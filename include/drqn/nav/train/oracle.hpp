@@ -3,7 +3,7 @@
 /// the camera or not, so it teaches moves the student may not be able to infer; it is the
 /// upper bound of what a teacher can show. With `unseen_margin` it keeps a wider berth from
 /// the obstacles the student's costmap does not show, so its moves are ones the student could
-/// have chosen.
+/// have chosen; with `route: seen` its way is planned on what the costmap has shown.
 #pragma once
 
 #include "drqn/nav/control/policy.hpp"
@@ -65,7 +65,8 @@ struct OracleConfig {
 
 /// Cost-to-go on the ground truth: a Dijkstra field from the goal over a grid of the arena whose
 /// cells cost more near obstacles (every primitive overlapping the robot's height, the walls
-/// included; obstacles taken where they stand at the episode's start). Each step it pursues the
+/// included; obstacles taken where they stand at the episode's start; with route Seen, the walls
+/// and the parts shown so far, the field rebuilt when one is first shown). Each step it pursues the
 /// point lookahead_m down the field's steepest descent with the straight-to-goal rule
 /// (GreedyGoalPolicy::actionToward), or of points a half and a quarter as far when that action,
 /// held for horizon_s, would come closer than margin_m to an obstacle. When none is clear, it takes the clear action that ends lowest on the field plus
