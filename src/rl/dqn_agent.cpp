@@ -33,6 +33,10 @@ void DqnConfig::validate() const {
   if (margin_weight_final && !(*margin_weight_final >= 0 && std::isfinite(*margin_weight_final)))
     throw ConfigError("DqnConfig: margin_weight_final must be finite and >= 0, got " +
                       std::to_string(*margin_weight_final));
+  if (!(td_weight >= 0 && std::isfinite(td_weight)))
+    throw ConfigError("DqnConfig: td_weight must be finite and >= 0, got " + std::to_string(td_weight));
+  if (td_weight == 0 && !(margin_weight > 0))
+    throw ConfigError("DqnConfig: td_weight 0 needs margin_weight > 0 (the update would have no loss)");
   if (margin_decay_updates < 0)
     throw ConfigError("DqnConfig: margin_decay_updates must be >= 0, got " + std::to_string(margin_decay_updates));
 }
@@ -215,30 +219,35 @@ UpdateStats DqnAgent::update() {
   fillWindows(ws_cur_, false, first, T);
   online_.forward(ws_cur_, B, stored ? &h0_ : nullptr, stored ? &c0_ : nullptr);
 
-  // online (argmax) and target (value) networks on the windows ending at the bootstrap frames
-  fillWindows(ws_next_, true, first, T);
-  if (stored) {
-    burnIn(target_, true, h0t_, c0t_);
-    target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_, &h0t_, &c0t_);
-    if (config_.double_q) {
-      burnIn(online_, true, h0n_, c0n_);
-      online_.forward(ws_next_, B, &h0n_, &c0n_);
-    }
-  } else {
-    target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_);
-    if (config_.double_q) online_.forward(ws_next_, B);
-  }
-  targets(config_.double_q ? ws_next_.out : ws_tgt_.out, ws_tgt_.out, batch_, config_.gamma, config_.double_q, y_);
-
   pred_.resize(B);
   for (int b = 0; b < B; ++b) pred_(b) = ws_cur_.out(batch_[static_cast<std::size_t>(b)].action, b);
   UpdateStats st;
   st.mean_q = pred_.cast<double>().mean();
-  st.loss = config_.loss == LossKind::Huber
-                ? huberLoss<float>(pred_, y_, static_cast<float>(config_.huber_delta), grad_)
-                : mseLoss<float>(pred_, y_, grad_);
   dq_.setZero(config_.network.num_actions, B);
-  for (int b = 0; b < B; ++b) dq_(batch_[static_cast<std::size_t>(b)].action, b) = grad_(b);
+  if (config_.td_weight > 0) {
+    // online (argmax) and target (value) networks on the windows ending at the bootstrap frames
+    fillWindows(ws_next_, true, first, T);
+    if (stored) {
+      burnIn(target_, true, h0t_, c0t_);
+      target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_, &h0t_, &c0t_);
+      if (config_.double_q) {
+        burnIn(online_, true, h0n_, c0n_);
+        online_.forward(ws_next_, B, &h0n_, &c0n_);
+      }
+    } else {
+      target_.forward(ws_next_.maps, ws_next_.states, B, ws_tgt_);
+      if (config_.double_q) online_.forward(ws_next_, B);
+    }
+    targets(config_.double_q ? ws_next_.out : ws_tgt_.out, ws_tgt_.out, batch_, config_.gamma, config_.double_q, y_);
+    st.loss = config_.loss == LossKind::Huber
+                  ? huberLoss<float>(pred_, y_, static_cast<float>(config_.huber_delta), grad_)
+                  : mseLoss<float>(pred_, y_, grad_);
+    if (config_.td_weight != 1.0) {
+      st.loss *= config_.td_weight;
+      grad_ *= static_cast<float>(config_.td_weight);
+    }
+    for (int b = 0; b < B; ++b) dq_(batch_[static_cast<std::size_t>(b)].action, b) = grad_(b);
+  }
   // DQfD large-margin term on the labelled samples, at the window's last step like the TD loss
   const double margin_weight = config_.marginWeight(updates_);
   if (margin_weight > 0) {

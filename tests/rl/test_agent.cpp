@@ -431,6 +431,48 @@ TEST(DqnAgent, MarginLossMakesTheGreedyActionTheTeachers) {
   EXPECT_EQ(teacherAgreement(agent, 50, 31), 1.0);
 }
 
+TEST(DqnAgent, TdWeightZeroIsTheMarginLossAlone) {
+  // td_weight 1 is the plain update bit for bit; td_weight 0 learns the labels alone (rewards
+  // that would teach the other action change nothing) and leaves the network as it is on a
+  // replay without labels.
+  DqnConfig c = memoryConfig(true, 12);
+  c.batch_size = 16;
+  c.margin_weight = 1.0;
+  DqnConfig one = c;
+  one.td_weight = 1.0;
+  DqnConfig zero = c;
+  zero.td_weight = 0.0;
+  DqnAgent plain(c), weighted(one), cloning(zero), unlabelled(zero);
+  feedMemory(plain, 30, 4, true);
+  feedMemory(weighted, 30, 4, true);
+  feedMemory(cloning, 40, 6, true, -1.0f);  // rewards for the wrong answer
+  feedMemory(unlabelled, 30, 4, false);
+  const auto before = unlabelled.online().parameters();
+  std::vector<Matrix<float>> start;
+  for (const auto* p : before) start.push_back(p->value);
+  UpdateStats sc;
+  for (int i = 0; i < 300; ++i) {
+    const UpdateStats sp = plain.update(), sw = weighted.update();
+    sc = cloning.update();
+    const UpdateStats su = unlabelled.update();
+    EXPECT_EQ(sp.loss, sw.loss);
+    EXPECT_EQ(su.loss, 0.0);
+    EXPECT_EQ(su.grad_norm, 0.0);
+  }
+  expectSameParameters(plain, weighted);
+  const auto after = unlabelled.online().parameters();
+  for (std::size_t i = 0; i < after.size(); ++i) EXPECT_EQ((after[i]->value - start[i]).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_EQ(sc.loss, sc.margin_loss);
+  EXPECT_LT(sc.margin_loss, 0.05);
+  EXPECT_EQ(teacherAgreement(cloning, 50, 31), 1.0);
+  DqnConfig bad = c;
+  bad.td_weight = -1.0;
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad.td_weight = 0.0;
+  bad.margin_weight = 0.0;
+  EXPECT_THROW(bad.validate(), ConfigError);
+}
+
 TEST(DqnAgent, CheckpointWithTeacherLabelsResumesExactly) {
   DqnConfig c = memoryConfig(true, 10);
   c.batch_size = 16;

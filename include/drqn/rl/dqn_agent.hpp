@@ -49,6 +49,10 @@ struct DqnConfig {
   double margin_weight = 0.0;
   std::optional<double> margin_weight_final;  ///< unset: margin_weight
   std::int64_t margin_decay_updates = 0;
+  /// Weight of the n-step TD loss. 0: the update is the large-margin loss alone, on the labelled
+  /// samples (behaviour cloning of the teacher, DAgger when the student drives), and the windows
+  /// at the bootstrap frames are not run; it then needs margin_weight > 0.
+  double td_weight = 1.0;
   std::uint64_t seed = 0;
   /// Throws ConfigError naming the first bad value.
   void validate() const;
