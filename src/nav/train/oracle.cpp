@@ -82,7 +82,10 @@ void OraclePolicy::reset() {
     const auto& parts = env_->world().primitives();
     shown_.assign(parts.size(), 0);
     route_clearance_.assign(n, far);
+    const perception::RobotBody& robot = env_->config().robot.body;
     for (std::size_t k = 0; k < parts.size(); ++k) {
+      // walls are known from the start; parts the robot cannot touch never matter
+      if (parts[k].z_min_m >= robot.height_m || parts[k].z_max_m <= 0.0) shown_[k] = 1;
       if (parts[k].obstacle >= 0) continue;
       shown_[k] = 1;
       addClearance(route_clearance_, parts[k]);
@@ -116,9 +119,8 @@ void OraclePolicy::addClearance(std::vector<float>& grid, const sim::Primitive& 
 
 bool OraclePolicy::learnShown() {
   const costmap::LocalCostmap& map = env_->costmap();
-  if (!map.hasPose()) return false;
+  if (!map.hasPose() || std::find(shown_.begin(), shown_.end(), 0) == shown_.end()) return false;
   const auto& parts = env_->world().primitives();
-  const perception::RobotBody& body = env_->config().robot.body;
   const core::Pose2D at = map.pose();  // the costmap is egocentric at the pose it was sensed from
   const double c = std::cos(at.yaw_rad), s = std::sin(at.yaw_rad);
   const double res = env_->config().costmap.resolution_m;
@@ -134,7 +136,7 @@ bool OraclePolicy::learnShown() {
       const double x = at.x_m + c * fx - s * fy, y = at.y_m + s * fx + c * fy;
       for (std::size_t k = 0; k < parts.size(); ++k) {
         const sim::Primitive& p = parts[k];
-        if (shown_[k] || p.z_min_m >= body.height_m || p.z_max_m <= 0.0) continue;
+        if (shown_[k]) continue;
         if (p.footprintDistance(x, y) > res) continue;
         shown_[k] = 1;
         addClearance(route_clearance_, p);
