@@ -37,6 +37,11 @@ void DqnConfig::validate() const {
     throw ConfigError("DqnConfig: td_weight must be finite and >= 0, got " + std::to_string(td_weight));
   if (td_weight == 0 && !(margin_weight > 0))
     throw ConfigError("DqnConfig: td_weight 0 needs margin_weight > 0 (the update would have no loss)");
+  if (!(velocity_shuffle >= 0 && velocity_shuffle <= 1))
+    throw ConfigError("DqnConfig: velocity_shuffle must be in [0, 1], got " + std::to_string(velocity_shuffle));
+  if (velocity_shuffle > 0 && network.state_dim < 4)
+    throw ConfigError("DqnConfig: velocity_shuffle needs the velocities at state entries 2 and 3, but state_dim is " +
+                      std::to_string(network.state_dim));
   if (margin_decay_updates < 0)
     throw ConfigError("DqnConfig: margin_decay_updates must be >= 0, got " + std::to_string(margin_decay_updates));
 }
@@ -168,6 +173,18 @@ void DqnAgent::fillWindows(Workspace<float>& ws, bool next, int first_step, int 
   }
 }
 
+void DqnAgent::shuffleVelocities(Workspace<float>& ws, int steps) {
+  const int B = static_cast<int>(batch_.size());
+  velocities_ = ws.states.middleRows(2, 2);
+  for (int b = 0; b < B; ++b) {
+    if (!(rng_.uniform() < config_.velocity_shuffle)) continue;
+    const auto other = static_cast<Eigen::Index>(rng_.uniformInt(static_cast<std::uint64_t>(B)));
+    for (int s = 0; s < steps; ++s)
+      ws.states.block(2, static_cast<Eigen::Index>(s) * B + b, 2, 1) =
+          velocities_.col(static_cast<Eigen::Index>(s) * B + other);
+  }
+}
+
 void DqnAgent::burnIn(const Network<float>& net, bool next, Matrix<float>& h, Matrix<float>& c) {
   const int B = static_cast<int>(batch_.size());
   const int H = config_.network.lstm_hidden;
@@ -217,6 +234,7 @@ UpdateStats DqnAgent::update() {
   // online network on the windows ending at the sampled frames (with gradient)
   if (stored) burnIn(online_, false, h0_, c0_);
   fillWindows(ws_cur_, false, first, T);
+  if (config_.velocity_shuffle > 0) shuffleVelocities(ws_cur_, T);
   online_.forward(ws_cur_, B, stored ? &h0_ : nullptr, stored ? &c0_ : nullptr);
 
   pred_.resize(B);

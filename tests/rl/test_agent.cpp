@@ -473,6 +473,76 @@ TEST(DqnAgent, TdWeightZeroIsTheMarginLossAlone) {
   EXPECT_THROW(bad.validate(), ConfigError);
 }
 
+// Copycat data: each step's label is the sign of the goal bearing (state 1, ±0.1), and ω
+// (state 3) is ±0.9 with the same sign, as when a teacher's last turn shows in the velocities.
+DqnConfig copycatConfig(double shuffle) {
+  DqnConfig c;
+  NetworkConfig& n = c.network;
+  n = drqnConfig();
+  n.map_height = 6;
+  n.map_width = 6;
+  n.state_dim = 4;
+  n.convs = {{4, 3, 1}, {4, 2, 2}};
+  n.lstm_hidden = 16;
+  n.fc = {16};
+  n.num_actions = 2;
+  c.batch_size = 32;
+  c.replay_capacity = 3000;
+  c.td_weight = 0.0;
+  c.margin_weight = 1.0;
+  c.velocity_shuffle = shuffle;
+  c.seed = 5;
+  return c;
+}
+
+int greedyFor(DqnAgent& agent, float bearing, float omega) {
+  const std::vector<std::uint8_t> map(36, 0);
+  const std::vector<float> st{2.0f, bearing, 0.2f, omega};
+  agent.beginEpisode(Frame{map.data(), map.size(), st.data(), st.size()});
+  return agent.act(false);
+}
+
+TEST(DqnAgent, VelocityShuffleLearnsFromTheBearingNotFromTheLastTurn) {
+  // Trained on copycat data, the plain clone follows ω where it and the bearing disagree; with
+  // every window's velocities another sample's, it follows the bearing (and still fits it).
+  for (const double shuffle : {0.0, 1.0}) {
+    SCOPED_TRACE(shuffle);
+    DqnAgent agent(copycatConfig(shuffle));
+    Rng rng(8);
+    const std::vector<std::uint8_t> map(36, 0);
+    for (int e = 0; e < 40; ++e) {
+      auto frame = [&](float sign, std::vector<float>& st) {
+        st = {2.0f, 0.1f * sign, 0.2f, 0.9f * sign};
+        return Frame{map.data(), map.size(), st.data(), st.size()};
+      };
+      std::vector<float> st;
+      float sign = rng.uniform() < 0.5 ? -1.0f : 1.0f;
+      agent.beginEpisode(frame(sign, st));
+      for (int t = 0; t < 10; ++t) {
+        const int label = sign > 0 ? 1 : 0;
+        sign = rng.uniform() < 0.5 ? -1.0f : 1.0f;
+        std::vector<float> next;
+        agent.observe(0, 0.0f, t == 9, frame(sign, next), label);
+      }
+    }
+    for (int i = 0; i < 400; ++i) agent.update();
+    EXPECT_EQ(greedyFor(agent, 0.1f, 0.9f), 1);
+    EXPECT_EQ(greedyFor(agent, -0.1f, -0.9f), 0);
+    if (shuffle == 0.0) {
+      EXPECT_EQ(greedyFor(agent, 0.1f, -0.9f), 0);  // the last turn, not the bearing
+      EXPECT_EQ(greedyFor(agent, -0.1f, 0.9f), 1);
+    } else {
+      EXPECT_EQ(greedyFor(agent, 0.1f, -0.9f), 1);  // the bearing
+      EXPECT_EQ(greedyFor(agent, -0.1f, 0.9f), 0);
+    }
+  }
+  DqnConfig bad = copycatConfig(1.5);
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad = copycatConfig(0.5);
+  bad.network.state_dim = 1;
+  EXPECT_THROW(bad.validate(), ConfigError);
+}
+
 TEST(DqnAgent, CheckpointWithTeacherLabelsResumesExactly) {
   DqnConfig c = memoryConfig(true, 10);
   c.batch_size = 16;

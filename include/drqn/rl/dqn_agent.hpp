@@ -53,6 +53,13 @@ struct DqnConfig {
   /// samples (behaviour cloning of the teacher, DAgger when the student drives), and the windows
   /// at the bootstrap frames are not run; it then needs margin_weight > 0.
   double td_weight = 1.0;
+  /// Probability that a sampled window's velocity inputs (state entries 2 and 3, v and ω, at
+  /// every step of the window) are replaced by those of another sample of the minibatch, drawn
+  /// at random, for the update's loss. Under ideal kinematics the velocities are the previous
+  /// action, which a teacher's labels correlate with; shuffled, they stop standing in for the
+  /// map and the goal (the past-motion dropout of ChauffeurNet, Bansal et al. 2018). 0: off.
+  /// Needs state_dim >= 4.
+  double velocity_shuffle = 0.0;
   std::uint64_t seed = 0;
   /// Throws ConfigError naming the first bad value.
   void validate() const;
@@ -140,6 +147,8 @@ class DqnAgent {
   /// next: windows ending at each sample's bootstrap frame (index + steps), else at index.
   void fillWindows(Workspace<float>& ws, bool next, int first_step, int steps);
   void burnIn(const Network<float>& net, bool next, Matrix<float>& h, Matrix<float>& c);
+  /// velocity_shuffle on the first `steps` steps of ws's windows (draws from rng_).
+  void shuffleVelocities(Workspace<float>& ws, int steps);
   DqnConfig config_;
   Network<float> online_, target_;
   Optimizer opt_;
@@ -150,7 +159,7 @@ class DqnAgent {
   std::vector<TransitionRef> batch_;
   std::vector<int> teacher_;
   Workspace<float> ws_cur_, ws_next_, ws_tgt_, ws_burn_;
-  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_, dq_margin_;
+  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_, dq_margin_, velocities_;
   Vector<float> y_, pred_, grad_;
 };
 

@@ -46,6 +46,7 @@ struct AgentKeys {
     f("margin_weight_final", a.margin_weight_final);
     f("margin_decay_updates", a.margin_decay_updates);
     f("td_weight", a.td_weight);
+    f("velocity_shuffle", a.velocity_shuffle);
   }
 };
 
