@@ -392,6 +392,11 @@ TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   EXPECT_NE(message("{train: {teacher: hybird}}").find("train.teacher"), std::string::npos);
   EXPECT_NE(message("{train: {teacher_steps: 100}}").find("needs train.teacher"), std::string::npos);
   EXPECT_NE(message("{train: {teacher: hybrid, teacher_steps: -1}}").find("train.teacher_steps"), std::string::npos);
+  EXPECT_NE(message("{train: {teacher: hybrid, teacher_floor: 1.5}}").find("train.teacher_floor"), std::string::npos);
+  EXPECT_NE(message("{train: {teacher_floor: 0.2}}").find("needs train.teacher"), std::string::npos);
+  EXPECT_EQ(TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle, teacher_floor: 0.2}}")).toYaml())
+                .train.teacher_floor,
+            0.2);
   EXPECT_NE(message("{train: {teacher: hybrid}, waypoints: {enabled: true}}").find("waypoints must be off"),
             std::string::npos);
   const TrainConfig c = TrainConfig::fromYaml(YAML::Load("{train: {teacher: hybrid, teacher_steps: 1000}}"));
@@ -410,8 +415,48 @@ TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   EXPECT_EQ(wary.oracle.unseen_margin_m, 0.3);
 }
 
+// train.teacher_floor: the oracle keeps driving that share of the steps. At 1 it drives every
+// step of level 0, so every training episode is its and ends at the goal; at 0 with no
+// teacher_steps it only labels, and the student, barely trained, misses the goal in some.
+TEST(Trainer, TeacherFloorKeepsTheTeacherDriving) {
+  auto successes = [](double floor, const fs::path& dir, int& episodes) {
+    TrainConfig c = tinyConfig();
+    c.train.teacher = "oracle";
+    c.train.teacher_floor = floor;
+    c.train.total_env_steps = 1500;
+    c.train.eval_every = 0;
+    c.train.updates_per_step = 0.05;
+    c.agent.margin_weight = 1.0;
+    c.validate();
+    {
+      Trainer t(c, dir.string(), false);
+      std::atomic<bool> stop{false};
+      t.run(stop, {});
+    }
+    std::ifstream log(dir / "log.csv");
+    std::string line;
+    std::getline(log, line);  // header
+    int wins = 0;
+    episodes = 0;
+    while (std::getline(log, line)) {
+      std::stringstream row(line);
+      std::string field;
+      for (int k = 0; k <= 4; ++k) std::getline(row, field, ',');
+      ++episodes;
+      wins += field == "1";
+    }
+    return wins;
+  };
+  int driven = 0, alone = 0;
+  const int won = successes(1.0, freshDir("floor_one"), driven);
+  const int won_alone = successes(0.0, freshDir("floor_zero"), alone);
+  ASSERT_GT(driven, 20);
+  EXPECT_EQ(won, driven);
+  EXPECT_LT(won_alone, alone) << won_alone << " of " << alone;  // 50 of 62
+}
+
 // Trains the tiny network for 6 000 steps on level 0 with `teacher` driving at first (its share
-// falling to 0 over the run) and the large-margin loss on its labels.
+// falling to 0 over the run) and the large-margin loss alone on its labels (td_weight 0).
 ModelPolicy trainStudent(TrainConfig c, const std::string& teacher, const fs::path& dir, double updates_per_step) {
   c.train.teacher = teacher;
   c.train.total_env_steps = 6000;
@@ -419,6 +464,7 @@ ModelPolicy trainStudent(TrainConfig c, const std::string& teacher, const fs::pa
   c.train.eval_every = 0;
   c.train.updates_per_step = updates_per_step;
   c.agent.margin_weight = 1.0;
+  c.agent.td_weight = 0.0;  // the labels alone (behaviour cloning)
   c.validate();
   Trainer t(c, (dir / "run").string(), false);
   std::atomic<bool> stop{false};
@@ -453,9 +499,10 @@ double agreement(const TrainConfig& c, Policy& teacher, ModelPolicy& student, in
 
 // A tiny network so trained picks the teacher's action on at least 90 % of held-out states
 // (those the teacher visits on 40 held-out seeds of level 0, the network seeing the same
-// observations; 92.4 % measured). With the hybrid preset as the teacher the same run reaches
-// 87 %: its start scan and tracker act on what the student does not see (the scan's progress,
-// the planned path).
+// observations; 93.9 % measured on an AMD EPYC: the rl module is built for the host CPU, so the
+// share varies a little across machines). With the hybrid preset as the teacher the run reaches
+// 87 % (measured with the TD loss beside the labels): its start scan and tracker act on what the
+// student does not see (the scan's progress, the planned path).
 TEST(Trainer, StudentLearnsTheTeachersActions) {
   // The teacher: a controller file with every part off, so the straight-to-goal policy alone (a
   // function of the goal's bearing, which the student sees too).
@@ -474,7 +521,8 @@ TEST(Trainer, StudentLearnsTheTeachersActions) {
 }
 
 // The oracle as the teacher: the same run, one update per step, matches its actions on at least
-// 90 % of held-out states (on 80 seeds: the oracle's episodes of level 0 are short).
+// 90 % of held-out states (on 80 seeds: the oracle's episodes of level 0 are short; 92.7 % of 558
+// measured).
 TEST(Trainer, StudentLearnsTheOraclesActions) {
   const fs::path dir = freshDir("oracle_student");
   const TrainConfig c = tinyConfig();

@@ -262,6 +262,8 @@ void TrainConfig::validate() const {
     }
   }
   if (t.teacher_steps < 0) bad("train.teacher_steps", "must be >= 0");
+  if (!(t.teacher_floor >= 0 && t.teacher_floor <= 1)) bad("train.teacher_floor", "must be in [0, 1]");
+  if (t.teacher_floor > 0 && t.teacher == "none") bad("train.teacher_floor", "needs train.teacher");
   if (t.sync_every < 1) bad("train.sync_every", "must be >= 1");
   if (!(t.actor_timeout_s > 0)) bad("train.actor_timeout_s", "must be > 0");
   if (t.teacher_steps > 0 && t.teacher == "none") bad("train.teacher_steps", "needs train.teacher");
@@ -413,6 +415,7 @@ YAML::Node TrainConfig::toYaml() const {
   if (train.teacher == "none") {
     t.remove("teacher");
     t.remove("teacher_steps");
+    t.remove("teacher_floor");
   }
   if (!train.eval_families.empty()) {
     YAML::Node f(YAML::NodeType::Sequence);

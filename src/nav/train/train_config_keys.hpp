@@ -94,6 +94,7 @@ struct LoopKeys {
     f("init_model_refilter", t.init_model_refilter);
     f("teacher", t.teacher);
     f("teacher_steps", t.teacher_steps);
+    f("teacher_floor", t.teacher_floor);
     f("sync_every", t.sync_every);
     f("actor_timeout_s", t.actor_timeout_s);
   }

@@ -180,7 +180,8 @@ double Trainer::epsilon() const {
 
 double Trainer::teacherShare() const {
   const std::int64_t n = config_.train.teacher_steps;
-  return n > 0 ? std::max(0.0, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(n)) : 0.0;
+  const double floor = config_.train.teacher_floor;
+  return n > 0 ? std::max(floor, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(n)) : floor;
 }
 
 int Trainer::teacherLabel(EnvSlot& s) {
@@ -259,8 +260,11 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       const bool explore = s.rng.uniform() < eps;
       const auto random_action = static_cast<int>(s.rng.uniformInt(sim::kNumActions));
       action = explore ? random_action : s.selector.greedy(model);
-      // DAgger: the teacher drives a share of the steps that falls to 0 over train.teacher_steps.
-      if (label >= 0 && config_.train.teacher_steps > 0 && s.rng.uniform() < teacherShare()) action = label;
+      // DAgger: the teacher drives a share of the steps that falls to train.teacher_floor over
+      // train.teacher_steps.
+      if (label >= 0 && (config_.train.teacher_steps > 0 || config_.train.teacher_floor > 0) &&
+          s.rng.uniform() < teacherShare())
+        action = label;
       // The passage tracker takes the narrow stretches (the network still evaluates every step,
       // so its recurrent state stays whole); exploring steps stay random.
       if (!explore && s.steering && s.steering->trackerAction() >= 0) action = s.steering->trackerAction();

@@ -60,6 +60,10 @@ struct LoopConfig {
   /// over the first teacher_steps environment steps; the student drives the rest, ε-greedy);
   /// 0: the teacher only labels.
   std::int64_t teacher_steps = 0;
+  /// The share of the steps the teacher keeps driving once its share has fallen to it (the
+  /// DAgger mixture's floor, β ≥ teacher_floor); with teacher_steps 0, its share from the start.
+  /// 0: the student drives alone after teacher_steps. In [0, 1].
+  double teacher_floor = 0.0;
   /// Under MPI (docs/scale-out.md): the learner sends its weights to the actors every
   /// sync_every updates, and stops the run (with a checkpoint) when an actor has sent
   /// nothing for actor_timeout_s seconds.

@@ -140,7 +140,7 @@ class Trainer {
   void writeCurve() const;
   std::int64_t updates() const;
   WaypointConfig waypointConfig() const;  ///< config_.waypoints with the robot's control period
-  /// The share of steps the teacher drives now (train.teacher_steps).
+  /// The share of steps the teacher drives now (train.teacher_steps, train.teacher_floor).
   double teacherShare() const;
   /// The teacher's action for the slot's observation, recorded with the step; -1 without one.
   int teacherLabel(EnvSlot& slot);
