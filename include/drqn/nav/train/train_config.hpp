@@ -56,9 +56,9 @@ struct LoopConfig {
   /// straight-to-goal policy inside, so that it needs no network. Its label goes into the
   /// replay beside the step (agent.margin_weight turns the large-margin loss on).
   std::string teacher = "none";
-  /// The teacher drives a step with probability 1 − env_steps / teacher_steps (falling to 0
-  /// over the first teacher_steps environment steps; the student drives the rest, ε-greedy);
-  /// 0: the teacher only labels.
+  /// The teacher drives a step with probability max(teacher_floor, 1 − env_steps / teacher_steps)
+  /// (falling to teacher_floor over the first teacher_steps environment steps; the student
+  /// drives the rest, ε-greedy); 0: the teacher only labels (and drives teacher_floor of the steps).
   std::int64_t teacher_steps = 0;
   /// The share of the steps the teacher keeps driving once its share has fallen to it (the
   /// DAgger mixture's floor, β ≥ teacher_floor); with teacher_steps 0, its share from the start.
