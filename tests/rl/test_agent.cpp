@@ -476,22 +476,13 @@ TEST(DqnAgent, TdWeightZeroIsTheMarginLossAlone) {
 // Copycat data: each step's label is the sign of the goal bearing (state 1, ±0.1), and ω
 // (state 3) is ±0.9 with the same sign, as when a teacher's last turn shows in the velocities.
 DqnConfig copycatConfig(double shuffle) {
-  DqnConfig c;
-  NetworkConfig& n = c.network;
-  n = drqnConfig();
-  n.map_height = 6;
-  n.map_width = 6;
-  n.state_dim = 4;
-  n.convs = {{4, 3, 1}, {4, 2, 2}};
-  n.lstm_hidden = 16;
-  n.fc = {16};
-  n.num_actions = 2;
-  c.batch_size = 32;
-  c.replay_capacity = 3000;
+  DqnConfig c = memoryConfig(true, 5);  // the memory task's 6×6 DRQN with two actions
+  c.network.state_dim = 4;
+  c.network.convs = {{4, 3, 1}, {4, 2, 2}};
+  c.network.fc = {16};
   c.td_weight = 0.0;
   c.margin_weight = 1.0;
   c.velocity_shuffle = shuffle;
-  c.seed = 5;
   return c;
 }
 
