@@ -227,6 +227,29 @@ TEST(Configs, InheritMergesMapsKeyByKeyAndReplacesTheRest) {
   EXPECT_TRUE(TrainConfig::load(top).env.scenario.fixed.has_value());
 }
 
+// A configuration named by its bare file name (drqn-train --config top.yaml in its folder) loads
+// as by its full path, inheriting from another folder and from its own.
+TEST(Configs, ABareFileNameLoadsFromTheWorkingDirectory) {
+  InheritFiles f;
+  f.write("sub/base.yaml", "seed: 3\ntrain: {init_model: m.bin}\n");
+  f.write("mid.yaml", "inherit: sub/base.yaml\nagent: {batch_size: 32}\n");
+  f.write("top.yaml", "inherit: mid.yaml\nseed: 4\n");
+  const fs::path before = fs::current_path();
+  fs::current_path(f.dir);
+  TrainConfig c;
+  std::string error;
+  try {
+    c = TrainConfig::load("top.yaml");
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  fs::current_path(before);
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(c.seed, 4u);
+  EXPECT_EQ(c.agent.batch_size, 32);
+  EXPECT_EQ(fs::path(c.train.init_model), fs::absolute(f.dir / "sub" / "m.bin").lexically_normal());
+}
+
 TEST(Configs, InheritErrorsNameTheFileThatHoldsTheKey) {
   InheritFiles f;
   const std::string base = f.write("sub/base.yaml", "seed: 3\nagent:\n  batch_size: 16\n  learning_rte: 0.1\n");

@@ -62,6 +62,12 @@ void resolveFrom(YAML::Node n, const char* key, const fs::path& dir) {
   n[key] = fs::absolute(dir / value).lexically_normal().string();
 }
 
+// The folder of `file`, absolute (a bare file name's folder is the working directory).
+fs::path absoluteFolder(const std::string& file) {
+  const fs::path dir = fs::path(file).parent_path();
+  return (dir.empty() ? fs::current_path() : fs::absolute(dir)).lexically_normal();
+}
+
 // An error message of the merged tree: every "line N" made the line of its own file, and the
 // message prefixed with the file of its first line (the including file when it has none).
 std::string attribute(const std::string& message, const std::vector<Source>& chain) {
@@ -123,7 +129,7 @@ TrainConfig TrainConfig::load(const std::string& path) {
     }
     first_line += src.lines;
     const fs::path dir = fs::path(file).parent_path();
-    if (chain.size() > 1 && fs::absolute(dir).lexically_normal() != fs::absolute(fs::path(path).parent_path()).lexically_normal()) {
+    if (chain.size() > 1 && absoluteFolder(file) != absoluteFolder(path)) {
       if (root.IsMap()) {
         resolveFrom(root["train"], "init_model", dir);
         if (root["env"].IsMap()) resolveFrom(root["env"]["scenario"], "file", dir);
