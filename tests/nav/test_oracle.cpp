@@ -182,6 +182,35 @@ TEST(Oracle, KeepsAWiderBerthFromWhatTheCostmapDoesNotShow) {
   EXPECT_GE(student_view, 0.25 - 0.025 - 1e-9);
 }
 
+// The goal behind the robot, 10 degrees to its right (start yaw 170 degrees in the open room):
+// the oracle turns right. With commit 0.1 m, a robot already turning left keeps turning left (the
+// left turn's end heading is 20 degrees further from the goal: 0.15 x 0.35 = 0.05 m of score);
+// a robot turning right, or not turning, gets the right turn; without commit every robot does.
+// With the goal 90 degrees to the right, turning left scores 0.16 m worse: beyond commit.
+TEST(Oracle, CommitKeepsTheTurnWhereTheOtherWayIsNearlyAsGood) {
+  auto label = [](double yaw_deg, double w_now, double commit) {
+    sim::Scenario s = emptyRoom();
+    s.start_x_m = 0.0;
+    s.start_yaw_deg = yaw_deg;
+    sim::Env env;
+    sim::Observation obs = env.reset(s, 1);
+    OracleConfig config;
+    config.commit_m = commit;
+    OraclePolicy oracle(config);
+    oracle.attach(&env);
+    oracle.reset();
+    obs.state[3] = static_cast<float>(w_now);
+    return perception::actionVelocity(oracle.act(obs)).w_radps;
+  };
+  EXPECT_LT(label(170.0, 0.0, 0.0), 0.0);
+  EXPECT_LT(label(170.0, 0.6, 0.0), 0.0);
+  EXPECT_LT(label(170.0, 0.0, 0.1), 0.0);
+  EXPECT_LT(label(170.0, -0.6, 0.1), 0.0);
+  EXPECT_GT(label(170.0, 0.6, 0.1), 0.0);
+  EXPECT_LT(label(90.0, 0.6, 0.1), 0.0);
+  EXPECT_GT(label(90.0, 0.6, 1.0), 0.0);
+}
+
 TEST(Oracle, KeysReadAndRefuseBadValues) {
   const OracleConfig c = OracleConfig::fromYaml(YAML::Load("{unseen_margin: 0.3, margin: 0.05}"));
   EXPECT_EQ(c.unseen_margin_m, 0.3);
@@ -200,6 +229,8 @@ TEST(Oracle, KeysReadAndRefuseBadValues) {
   EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{route: seen}")).route, OracleRoute::Seen);
   EXPECT_EQ(OracleConfig{}.route, OracleRoute::Truth);
   EXPECT_NE(message("{route: map}").find("route"), std::string::npos);
+  EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{commit: 0.1}")).commit_m, 0.1);
+  EXPECT_NE(message("{commit: -0.1}").find("commit"), std::string::npos);
 }
 
 // The teacher's quality on seeds 1000-1007 of each family (tuning seeds): it reaches the goal in

@@ -33,6 +33,7 @@ void OracleConfig::validate() const {
   positive(horizon_s, "horizon");
   nonnegative(heading_weight, "heading_weight");
   nonnegative(unseen_margin_m, "unseen_margin");
+  nonnegative(commit_m, "commit");
 }
 
 OracleConfig OracleConfig::fromYaml(const YAML::Node& node) {
@@ -334,7 +335,6 @@ double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::P
 }
 
 int OraclePolicy::act(const perception::Observation& observation) {
-  (void)observation;
   if (!env_) throw Error("oracle: no environment attached");
   if (field_.empty()) reset();
   if (config_.route == OracleRoute::Seen && learnShown()) buildField(route_clearance_);
@@ -347,6 +347,36 @@ int OraclePolicy::act(const perception::Observation& observation) {
     collectUnseen(pose);
     need_unseen = std::min(config_.unseen_margin_m, unseenClearance(pose.x_m, pose.y_m) - 1e-3);
   }
+  const int choice = choose(pose, need, need_unseen);
+  // Commit: the robot turns one way (the observation's ω) and the choice turns the other; the
+  // best clear action that keeps the turn's sense is taken when it scores within commit_m.
+  const double w_now = observation.state[3];
+  const double w_choice = perception::actionVelocity(choice).w_radps;
+  if (config_.commit_m <= 0 || std::fabs(w_now) < 1e-3 || w_choice * w_now >= 0) return choice;
+  const double choice_score = score(pose, choice, need, need_unseen);
+  int keep = -1;
+  double keep_score = kInf;
+  for (int a = 0; a < perception::kNumActions; ++a) {
+    if (perception::actionVelocity(a).w_radps * w_now <= 0) continue;
+    const double sc = score(pose, a, need, need_unseen);
+    if (sc < keep_score) keep_score = sc, keep = a;
+  }
+  return keep >= 0 && keep_score <= choice_score + config_.commit_m ? keep : choice;
+}
+
+double OraclePolicy::score(const core::Pose2D& pose, int action, double need, double need_unseen) const {
+  core::Pose2D end;
+  double unseen = kInf;
+  const double lowest = pathClearance(pose, action, &end, &unseen);
+  return std::min(lowest - need, unseen - need_unseen) < 0 ? kInf : endScore(end);
+}
+
+double OraclePolicy::endScore(const core::Pose2D& end) const {
+  const double error = std::fabs(core::wrapAngle(descentBearing(end.x_m, end.y_m) - end.yaw_rad));
+  return fieldAt(end.x_m, end.y_m) + config_.heading_weight * error;
+}
+
+int OraclePolicy::choose(const core::Pose2D& pose, double need, double need_unseen) const {
   double unseen = kInf;  // the held path's clearance from unshown edges (inf when there are none)
   // Pursuit of the point lookahead_m down the field by the straight-to-goal rule; where its path
   // is not clear, of a point a half and a quarter as far (closer to the path round a corner).
@@ -368,8 +398,7 @@ int OraclePolicy::act(const perception::Observation& observation) {
       safest = a;
     }
     if (slack < 0) continue;
-    const double error = std::fabs(core::wrapAngle(descentBearing(end.x_m, end.y_m) - end.yaw_rad));
-    const double score = fieldAt(end.x_m, end.y_m) + config_.heading_weight * error;
+    const double score = endScore(end);
     if (score < best_score) {
       best_score = score;
       best = a;

@@ -43,6 +43,12 @@ struct OracleConfig {
   /// part not shown before (the clearance of its held paths stays the whole truth), so its choice
   /// of way rests on what the student has been shown.
   OracleRoute route = OracleRoute::Truth;
+  /// Where the robot turns one way and the oracle's choice turns the other, it keeps the turn's
+  /// sense when the best clear action that does scores within this much of the choice (the
+  /// fallback's score: field at the end of the held path plus heading_weight times its heading
+  /// error), m; 0: never. Its labels then follow from the student's own input (its ω) where two
+  /// ways round are nearly as good, instead of flipping with the pose.
+  double commit_m = 0.0;
   void validate() const;           ///< throws Error naming the field
   /// The keys of `oracle:` in a training config and of `drqn-eval --set oracle.KEY=V`; absent
   /// keys keep their defaults; unknown keys and bad values throw Error naming them.
@@ -60,6 +66,7 @@ struct OracleConfig {
     v("unseen_margin", c.unseen_margin_m, "m", "clearance kept from obstacles the costmap does not show");
     v.choice("route", c.route, {{"truth", OracleRoute::Truth}, {"seen", OracleRoute::Seen}},
              "what the field is planned on: every obstacle, or the walls and the parts the costmap has shown");
+    v("commit", c.commit_m, "m", "score slack within which the oracle keeps the robot's current turn sense");
   }
 };
 
@@ -70,7 +77,9 @@ struct OracleConfig {
 /// point lookahead_m down the field's steepest descent with the straight-to-goal rule
 /// (GreedyGoalPolicy::actionToward), or of points a half and a quarter as far when that action,
 /// held for horizon_s, would come closer than margin_m to an obstacle. When none is clear, it takes the clear action that ends lowest on the field plus
-/// heading_weight times the angle between its end heading and the field's descent there.
+/// heading_weight times the angle between its end heading and the field's descent there. With
+/// commit, a choice that reverses the robot's turn gives way to the best action turning on, when
+/// that scores within commit_m of it.
 class OraclePolicy : public Policy {
  public:
   explicit OraclePolicy(const OracleConfig& config = {});
@@ -79,7 +88,8 @@ class OraclePolicy : public Policy {
   /// builds the field of its current episode, act() reads its pose.
   void attach(const sim::Env* env) { env_ = env; }
   void reset() override;
-  /// The action for the attached environment's pose (the observation is not read). Throws
+  /// The action for the attached environment's pose (of the observation only its ω is read, by
+  /// commit). Throws
   /// Error when no environment is attached.
   int act(const perception::Observation& observation) override;
   std::unique_ptr<Policy> clone() const override;
@@ -100,6 +110,12 @@ class OraclePolicy : public Policy {
   // Route Seen: marks the primitives the costmap now shows; true when any is new.
   bool learnShown();
   double descentBearing(double x, double y) const;
+  // The action without the commit rule: pursuit down the field, else the fallback's best.
+  int choose(const core::Pose2D& pose, double need, double need_unseen) const;
+  // The fallback's score of `action` held for horizon_s (inf when its path is not clear), and of
+  // a held path's end pose.
+  double score(const core::Pose2D& pose, int action, double need, double need_unseen) const;
+  double endScore(const core::Pose2D& end) const;
   std::array<double, 2> lookaheadPoint(double x, double y, double length_m) const;
   // The lowest clearance along `action` held for horizon_s from `pose`; its end pose into `end`
   // and the lowest clearance from the unshown obstacle edges into `unseen` (when not null).
