@@ -9,10 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace drqn::nav {
 namespace {
@@ -73,6 +76,9 @@ TEST(TrainConfig, BadValuesNameTheKey) {
   EXPECT_EQ(message("{waypoints: {enabled: true}, tracker: {enabled: true, horizon: 1.5}}"), "no error");
   EXPECT_NE(message("{train: {eval_families: [random, kitchen]}}").find("train.eval_families"), std::string::npos);
   EXPECT_NE(message("{train: {eval_families: office}}").find("train.eval_families"), std::string::npos);
+  EXPECT_NE(message("{train: {timeout_replay_steps: -1}}").find("train.timeout_replay_steps"), std::string::npos);
+  EXPECT_NE(message("{algorithm: ppo, network: ppo3, train: {timeout_replay_steps: 50}}").find("dqn only"),
+            std::string::npos);
   EXPECT_EQ(message("{train: {office_share: 0.2, mix_after_curriculum: true, eval_families: [coffee, office]}}"),
             "no error");
 }
@@ -415,6 +421,20 @@ TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   EXPECT_EQ(wary.oracle.unseen_margin_m, 0.3);
 }
 
+// The rows of a run's log.csv (header skipped), each split at its commas.
+std::vector<std::vector<std::string>> logRows(const fs::path& dir) {
+  std::ifstream log(dir / "log.csv");
+  std::string line;
+  std::getline(log, line);  // header
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(log, line)) {
+    std::stringstream row(line);
+    rows.emplace_back();
+    for (std::string field; std::getline(row, field, ',');) rows.back().push_back(field);
+  }
+  return rows;
+}
+
 // train.teacher_floor: the oracle keeps driving that share of the steps. At 1 it drives every
 // step of level 0, so every training episode is its and ends at the goal; at 0 with no
 // teacher_steps it only labels, and the student, barely trained, misses the goal in some.
@@ -433,17 +453,11 @@ TEST(Trainer, TeacherFloorKeepsTheTeacherDriving) {
       std::atomic<bool> stop{false};
       t.run(stop, {});
     }
-    std::ifstream log(dir / "log.csv");
-    std::string line;
-    std::getline(log, line);  // header
     int wins = 0;
     episodes = 0;
-    while (std::getline(log, line)) {
-      std::stringstream row(line);
-      std::string field;
-      for (int k = 0; k <= 4; ++k) std::getline(row, field, ',');
+    for (const auto& row : logRows(dir)) {
       ++episodes;
-      wins += field == "1";
+      wins += row.at(4) == "1";
     }
     return wins;
   };
@@ -453,6 +467,42 @@ TEST(Trainer, TeacherFloorKeepsTheTeacherDriving) {
   ASSERT_GT(driven, 20);
   EXPECT_EQ(won, driven);
   EXPECT_LT(won_alone, alone) << won_alone << " of " << alone;  // 50 of 62
+}
+
+// train.timeout_replay_steps: a timeout episode stores its last N steps, others all of theirs.
+// With a 12-step limit and N = 5, the replay holds exactly the frames the log's episodes give
+// (steps + 1 each, min(steps, 5) + 1 for a timeout), and fewer than with every step kept.
+TEST(Trainer, TimeoutEpisodesKeepTheirLastStepsInTheReplay) {
+  auto frames = [](std::int64_t cap, const fs::path& dir, std::uint64_t& expected, int& timeouts) {
+    TrainConfig c = tinyConfig();
+    c.env.max_steps = 12;
+    c.train.total_env_steps = 500;
+    c.train.eval_every = 0;
+    c.train.learning_starts = 1000;  // no update: the same episodes either way
+    c.train.timeout_replay_steps = cap;
+    c.validate();
+    Trainer t(c, dir.string(), false);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+    expected = 0;
+    timeouts = 0;
+    for (const auto& row : logRows(dir)) {
+      const bool timeout = row.at(6) == "1";
+      const std::uint64_t steps = std::stoull(row.at(7));
+      timeouts += timeout;
+      expected += (timeout && cap > 0 ? std::min<std::uint64_t>(steps, static_cast<std::uint64_t>(cap)) : steps) + 1;
+    }
+    return t.agent().replay().totalFrames();
+  };
+  std::uint64_t expected_all = 0, expected_capped = 0;
+  int timeouts_all = 0, timeouts_capped = 0;
+  const std::uint64_t all = frames(0, freshDir("timeout_all"), expected_all, timeouts_all);
+  const std::uint64_t capped = frames(5, freshDir("timeout_capped"), expected_capped, timeouts_capped);
+  ASSERT_GT(timeouts_all, 5);
+  EXPECT_EQ(timeouts_capped, timeouts_all);
+  EXPECT_EQ(all, expected_all);
+  EXPECT_EQ(capped, expected_capped);
+  EXPECT_EQ(all - capped, static_cast<std::uint64_t>(timeouts_all) * 7);
 }
 
 // Trains the tiny network for 6 000 steps on level 0 with `teacher` driving at first (its share

@@ -264,6 +264,8 @@ void TrainConfig::validate() const {
   if (t.teacher_steps < 0) bad("train.teacher_steps", "must be >= 0");
   if (!(t.teacher_floor >= 0 && t.teacher_floor <= 1)) bad("train.teacher_floor", "must be in [0, 1]");
   if (t.teacher_floor > 0 && t.teacher == "none") bad("train.teacher_floor", "needs train.teacher");
+  if (t.timeout_replay_steps < 0) bad("train.timeout_replay_steps", "must be >= 0");
+  if (t.timeout_replay_steps > 0 && isPpo()) bad("train.timeout_replay_steps", "dqn only (ppo keeps no replay)");
   if (t.sync_every < 1) bad("train.sync_every", "must be >= 1");
   if (!(t.actor_timeout_s > 0)) bad("train.actor_timeout_s", "must be > 0");
   if (t.teacher_steps > 0 && t.teacher == "none") bad("train.teacher_steps", "needs train.teacher");
@@ -411,6 +413,7 @@ YAML::Node TrainConfig::toYaml() const {
     t.remove("learning_starts");
   }
   if (train.init_model.empty()) t.remove("init_model");
+  if (train.timeout_replay_steps == 0) t.remove("timeout_replay_steps");
   if (!train.init_model_refilter) t.remove("init_model_refilter");
   if (train.teacher == "none") {
     t.remove("teacher");

@@ -95,6 +95,7 @@ struct LoopKeys {
     f("teacher", t.teacher);
     f("teacher_steps", t.teacher_steps);
     f("teacher_floor", t.teacher_floor);
+    f("timeout_replay_steps", t.timeout_replay_steps);
     f("sync_every", t.sync_every);
     f("actor_timeout_s", t.actor_timeout_s);
   }

@@ -329,9 +329,12 @@ void Trainer::finishEpisode(const FinishedEpisode& d) {
   const auto& net = config_.networkConfig();
   const std::size_t hw = static_cast<std::size_t>(net.map_height) * net.map_width;
   const std::size_t steps = d.actions.size();
-  if (agent_) {  // DQN: the whole episode into the sequence replay (PPO recorded it step by step)
-    agent_->beginEpisode(d.frame(0, hw));
-    for (std::size_t t = 0; t < steps; ++t) {
+  if (agent_) {  // DQN: the episode into the sequence replay (PPO recorded it step by step)
+    // A timeout episode: its last train.timeout_replay_steps steps only.
+    const auto cap = static_cast<std::size_t>(config_.train.timeout_replay_steps);
+    const std::size_t first = d.timeout && cap > 0 && steps > cap ? steps - cap : 0;
+    agent_->beginEpisode(d.frame(first, hw));
+    for (std::size_t t = first; t < steps; ++t) {
       const bool last = t + 1 == steps;
       agent_->observe(d.actions[t], static_cast<float>(d.rewards[t] * config_.train.reward_scale),
                       last && !d.timeout, d.frame(t + 1, hw), d.labelled() ? d.teachers[t] : -1);

@@ -64,6 +64,10 @@ struct LoopConfig {
   /// DAgger mixture's floor, β ≥ teacher_floor); with teacher_steps 0, its share from the start.
   /// 0: the student drives alone after teacher_steps. In [0, 1].
   double teacher_floor = 0.0;
+  /// A timeout episode puts only its last timeout_replay_steps steps into the replay (dqn only),
+  /// so that the steps of an episode stuck until the time limit do not outnumber the others'; 0:
+  /// every step.
+  std::int64_t timeout_replay_steps = 0;
   /// Under MPI (docs/scale-out.md): the learner sends its weights to the actors every
   /// sync_every updates, and stops the run (with a checkpoint) when an actor has sent
   /// nothing for actor_timeout_s seconds.
