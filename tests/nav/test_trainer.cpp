@@ -505,12 +505,13 @@ TEST(Trainer, TimeoutEpisodesKeepTheirLastStepsInTheReplay) {
   EXPECT_EQ(all - capped, static_cast<std::uint64_t>(timeouts_all) * 7);
 }
 
-// Trains the tiny network for 6 000 steps on level 0 with `teacher` driving at first (its share
+// Trains the tiny network for `steps` steps on level 0 with `teacher` driving at first (its share
 // falling to 0 over the run) and the large-margin loss alone on its labels (td_weight 0).
-ModelPolicy trainStudent(TrainConfig c, const std::string& teacher, const fs::path& dir, double updates_per_step) {
+ModelPolicy trainStudent(TrainConfig c, const std::string& teacher, const fs::path& dir, double updates_per_step,
+                         std::int64_t steps = 6000) {
   c.train.teacher = teacher;
-  c.train.total_env_steps = 6000;
-  c.train.teacher_steps = 6000;
+  c.train.total_env_steps = steps;
+  c.train.teacher_steps = steps;
   c.train.eval_every = 0;
   c.train.updates_per_step = updates_per_step;
   c.agent.margin_weight = 1.0;
@@ -570,13 +571,13 @@ TEST(Trainer, StudentLearnsTheTeachersActions) {
   EXPECT_GE(share, 0.9) << states << " states";
 }
 
-// The oracle as the teacher: the same run, one update per step, matches its actions on at least
-// 90 % of held-out states (on 80 seeds: the oracle's episodes of level 0 are short; 92.7 % of 558
-// measured).
+// The oracle as the teacher: the same run at twice the steps, one update per step, matches its
+// actions on at least 90 % of held-out states (on 80 seeds: the oracle's episodes of level 0 are
+// short; 94.3 % of 558 measured; at 6 000 steps 92.7 % on one AMD EPYC and 89.4 % on another).
 TEST(Trainer, StudentLearnsTheOraclesActions) {
   const fs::path dir = freshDir("oracle_student");
   const TrainConfig c = tinyConfig();
-  ModelPolicy student = trainStudent(c, "oracle", dir, 1.0);
+  ModelPolicy student = trainStudent(c, "oracle", dir, 1.0, 12000);
   OraclePolicy oracle;
   int states = 0;
   const double share = agreement(c, oracle, student, 80, states);
