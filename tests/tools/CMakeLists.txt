@@ -27,6 +27,9 @@ if(DRQN_HAVE_MPI AND MPIEXEC_EXECUTABLE AND TARGET drqn-train AND TARGET drqn-ev
   drqn_test(test_tool_mpi SOURCES test_mpi.cpp DEPS drqn::nav LABELS mpi)
   target_compile_definitions(test_tool_mpi PRIVATE DRQN_TRAIN_EXE="$<TARGET_FILE:drqn-train>"
                                                    DRQN_EVAL_EXE="$<TARGET_FILE:drqn-eval>"
-                                                   DRQN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  add_dependencies(test_tool_mpi drqn-train drqn-eval)
+                                                   DRQN_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                                                   DRQN_ABANDON_PROBE="$<TARGET_FILE:mpi_abandon_probe>")
+  add_executable(mpi_abandon_probe mpi_abandon_probe.cpp)
+  target_link_libraries(mpi_abandon_probe PRIVATE drqn::nav)
+  add_dependencies(test_tool_mpi drqn-train drqn-eval mpi_abandon_probe)
 endif()

@@ -150,6 +150,14 @@ void expectLostActor(const std::string& signal, const std::string& name) {
   EXPECT_GE(stateSteps(d), steps + 300);
 }
 
+// A sender killed after its message's header arrived and before its body crossed: the receive
+// never completes, and the abandon test is what ends it (tests/tools/mpi_abandon_probe.cpp).
+TEST(Mpi, AReceiveFromAKilledSenderIsGivenUp) {
+  const auto r = run(kMpirun + " --mca odls_base_sigkill_timeout 10 -np 2 " + std::string(DRQN_ABANDON_PROBE));
+  EXPECT_NE(r.output.find("given up: a message from rank 1 was given up after 1."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(source 1)"), std::string::npos) << r.output;
+}
+
 TEST(Mpi, AKilledActorStopsTheRunWithACheckpoint) { expectLostActor("KILL", "killed"); }
 TEST(Mpi, AHungActorStopsTheRunWithACheckpointNamingIt) { expectLostActor("STOP", "hung"); }
 

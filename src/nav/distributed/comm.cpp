@@ -60,7 +60,8 @@ Comm::~Comm() {
 }
 
 std::string Comm::name() const {
-  return distributed() ? "rank " + std::to_string(rank_) + " of " + std::to_string(size_) : std::string();
+  return distributed() ? "rank " + std::to_string(rank_) + " of " + std::to_string(size_)
+                       : std::string();
 }
 
 #ifdef DRQN_HAVE_MPI
@@ -68,21 +69,56 @@ namespace {
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
 }
-// Receives the message a probe found.
-void receiveProbed(const MPI_Status& status, int tag, std::vector<std::uint8_t>& bytes, int* from) {
+}  // namespace
+#endif
+
+Abandoned::Abandoned(int source_rank, double waited)
+    : std::runtime_error("a message from rank " + std::to_string(source_rank) +
+                         " was given up after " + std::to_string(waited) + " s"),
+      source(source_rank),
+      waited_s(waited) {}
+
+// Receives the message a probe found, without blocking in MPI, so that the abandon test can
+// end a receive whose sender died mid-message (its request never completes).
+void Comm::receiveProbed(const void* status_ptr, Tag tag, std::vector<std::uint8_t>& bytes,
+                         int* from) {
+#ifdef DRQN_HAVE_MPI
+  const MPI_Status& status = *static_cast<const MPI_Status*>(status_ptr);
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
   bytes.resize(static_cast<std::size_t>(count));
-  check(MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+  MPI_Request request = MPI_REQUEST_NULL;
+  check(MPI_Irecv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, tag, MPI_COMM_WORLD, &request),
+        "MPI_Irecv");
+  const auto start = std::chrono::steady_clock::now();
+  for (long spins = 0;; ++spins) {
+    int flag = 0;
+    check(MPI_Test(&request, &flag, MPI_STATUS_IGNORE), "MPI_Test");
+    if (flag) break;
+    if (spins < 1000) continue;
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (abandon_ && abandon_(waited)) {
+      // The request stays with MPI (freeing it lets MPI finish or drop it); so does its buffer.
+      MPI_Request_free(&request);
+      abandoned_.push_back(std::move(bytes));
+      bytes.clear();
+      throw Abandoned(status.MPI_SOURCE, waited);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
   if (from) *from = status.MPI_SOURCE;
-}
-}  // namespace
+#else
+  (void)status_ptr, (void)tag, (void)bytes, (void)from;
 #endif
+}
 
 void Comm::send(int dest, Tag tag, const std::vector<std::uint8_t>& bytes) {
 #ifdef DRQN_HAVE_MPI
   if (initialized_) {
-    check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
+    check(
+        MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD),
+        "MPI_Send");
     return;
   }
 #endif
@@ -95,8 +131,8 @@ void Comm::isend(int dest, Tag tag, std::vector<std::uint8_t> bytes) {
   if (initialized_) {
     auto* p = new Pending{std::move(bytes), dest};
     pending_.push_back(p);
-    check(MPI_Isend(p->bytes.data(), static_cast<int>(p->bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD,
-                    &p->request),
+    check(MPI_Isend(p->bytes.data(), static_cast<int>(p->bytes.size()), MPI_BYTE, dest, tag,
+                    MPI_COMM_WORLD, &p->request),
           "MPI_Isend");
     return;
   }
@@ -131,7 +167,8 @@ bool Comm::wait(double timeout_s) {
   for (;;) {
     idle(-1);
     if (pending_.empty()) return true;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout_s) return false;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout_s)
+      return false;
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
 }
@@ -141,9 +178,10 @@ bool Comm::poll(Tag tag, std::vector<std::uint8_t>& bytes, int* from, int source
   if (initialized_) {
     int flag = 0;
     MPI_Status status;
-    check(MPI_Iprobe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &flag, &status), "MPI_Iprobe");
+    check(MPI_Iprobe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &flag, &status),
+          "MPI_Iprobe");
     if (!flag) return false;
-    receiveProbed(status, tag, bytes, from);
+    receiveProbed(&status, tag, bytes, from);
     return true;
   }
 #endif
@@ -155,8 +193,9 @@ void Comm::receive(Tag tag, std::vector<std::uint8_t>& bytes, int* from, int sou
 #ifdef DRQN_HAVE_MPI
   if (initialized_) {
     MPI_Status status;
-    check(MPI_Probe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &status), "MPI_Probe");
-    receiveProbed(status, tag, bytes, from);
+    check(MPI_Probe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &status),
+          "MPI_Probe");
+    receiveProbed(&status, tag, bytes, from);
     return;
   }
 #endif

@@ -20,7 +20,9 @@ using distributed::Writer;
 
 namespace {
 
-std::string actorKey(int rank, int slot) { return std::to_string(rank) + "." + std::to_string(slot); }
+std::string actorKey(int rank, int slot) {
+  return std::to_string(rank) + "." + std::to_string(slot);
+}
 
 // kEpisode: slot, episode index, level, flags, return, then the frames and steps.
 std::vector<std::uint8_t> packEpisode(const FinishedEpisode& d) {
@@ -60,10 +62,10 @@ FinishedEpisode unpackEpisode(const std::vector<std::uint8_t>& bytes, int rank, 
   d.teachers.assign(teachers.begin(), teachers.end());
   d.rewards = r.getArray<float>();
   const std::size_t n = d.actions.size();
-  if (!r.atEnd() || n == 0 || d.rewards.size() != n || d.maps.size() != (n + 1) * hw || d.states.size() != 4 * (n + 1) ||
-      (d.labelled() && d.teachers.size() != n)) {
-    throw Error("an episode from actor rank " + std::to_string(rank) + ": damaged (" + std::to_string(n) + " steps, " +
-                std::to_string(d.maps.size()) + " map bytes)");
+  if (!r.atEnd() || n == 0 || d.rewards.size() != n || d.maps.size() != (n + 1) * hw ||
+      d.states.size() != 4 * (n + 1) || (d.labelled() && d.teachers.size() != n)) {
+    throw Error("an episode from actor rank " + std::to_string(rank) + ": damaged (" +
+                std::to_string(n) + " steps, " + std::to_string(d.maps.size()) + " map bytes)");
   }
   return d;
 }
@@ -85,7 +87,8 @@ std::vector<std::uint8_t> Trainer::weightsMessage(int actor) const {
     }
   }
   w.putArray(starts.data(), starts.size());
-  for (const auto* p : network().parameters()) w.putArray(p->value.data(), static_cast<std::size_t>(p->value.size()));
+  for (const auto* p : network().parameters())
+    w.putArray(p->value.data(), static_cast<std::size_t>(p->value.size()));
   return std::move(w.bytes);
 }
 
@@ -97,12 +100,14 @@ void Trainer::applyWeights(const std::vector<std::uint8_t>& bytes, bool start) {
   const auto starts = r.getArray<std::uint64_t>();
   for (auto* p : acting_->parameters()) {
     const auto v = r.getArray<float>();
-    if (v.size() != static_cast<std::size_t>(p->value.size())) throw Error("weights message: " + p->name + " has another size");
+    if (v.size() != static_cast<std::size_t>(p->value.size()))
+      throw Error("weights message: " + p->name + " has another size");
     std::copy(v.begin(), v.end(), p->value.data());
   }
   if (level != curriculum_->level()) curriculum_->restore(level, {});
   if (!start) return;
-  if (starts.size() != slots_.size()) throw Error("start message: episode indices for another train.num_envs");
+  if (starts.size() != slots_.size())
+    throw Error("start message: episode indices for another train.num_envs");
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     slots_[i]->episode = starts[i];
     startEpisode(*slots_[i], level);
@@ -126,8 +131,10 @@ void Trainer::runActor(const std::atomic<bool>&) {
     if (fresh) applyWeights(msg, false);
     const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), n);
     rl::setThreads(threads);
-    rl::parallelWorkers(static_cast<int>(workers), [&](int w) { stepSlots(static_cast<std::size_t>(w), n, workers); });
-    env_steps_ += static_cast<std::int64_t>(n);  // the learner's count at the last weights, plus this actor's steps
+    rl::parallelWorkers(static_cast<int>(workers),
+                        [&](int w) { stepSlots(static_cast<std::size_t>(w), n, workers); });
+    env_steps_ += static_cast<std::int64_t>(
+        n);  // the learner's count at the last weights, plus this actor's steps
     for (auto& s : slots_) {
       if (!s->finished) continue;
       c.send(0, distributed::kEpisode, packEpisode(s->done));
@@ -144,7 +151,8 @@ void Trainer::runActor(const std::atomic<bool>&) {
   c.send(0, distributed::kDone, {});
 }
 
-void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
+void Trainer::runLearner(const std::atomic<bool>& stop,
+                         const std::function<void(const Progress&)>& report,
                          double report_every_s) {
   Comm& c = *comm_;
   start_wall_ = nowSeconds();
@@ -158,7 +166,8 @@ void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void
 
   auto lost = [&](const std::string& what) {
     writeCheckpoint();
-    throw Error(what + "; a checkpoint was written to " + out_dir_ + " (--resume continues, with any number of ranks)");
+    throw Error(what + "; a checkpoint was written to " + out_dir_ +
+                " (--resume continues, with any number of ranks)");
   };
   auto silentRank = [&]() {
     const double now = nowSeconds();
@@ -168,7 +177,8 @@ void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void
   };
   auto heartbeats = [&]() {
     int from = 0;
-    while (c.poll(distributed::kHeartbeat, msg, &from)) last_seen[static_cast<std::size_t>(from)] = nowSeconds();
+    while (c.poll(distributed::kHeartbeat, msg, &from))
+      last_seen[static_cast<std::size_t>(from)] = nowSeconds();
   };
   auto ingest = [&](const std::vector<std::uint8_t>& bytes, int from) {
     FinishedEpisode d = unpackEpisode(bytes, from, hw);
@@ -177,60 +187,87 @@ void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void
     if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
       // A learner slower than its actors does not run up a debt it could never pay (nor leave
       // one that a resumed run would pay in one go).
-      update_debt_ = std::min(update_debt_ + static_cast<double>(steps) * config_.train.updates_per_step,
-                              static_cast<double>(config_.train.sync_every));
+      update_debt_ =
+          std::min(update_debt_ + static_cast<double>(steps) * config_.train.updates_per_step,
+                   static_cast<double>(config_.train.sync_every));
     }
     std::uint64_t& next = actor_episodes_[actorKey(from, d.slot)];
     next = std::max(next, d.episode + 1);
     finishEpisode(d);
   };
 
+  // A message under way is given up on a signal (its sender may be the rank that died, and
+  // the checkpoint comes first) or after train.actor_timeout_s.
+  c.setAbandon([&](double waited) { return stop.load() || waited > timeout; });
+  struct Reset {
+    Comm& c;
+    ~Reset() { c.setAbandon(nullptr); }
+  } reset{c};
+  auto abandoned = [&](const distributed::Abandoned& e) {
+    if (stop.load()) return;
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "a message from actor rank %d stopped arriving for %g s (train.actor_timeout_s): "
+                  "it died or hangs",
+                  e.source, e.waited_s);
+    lost(what);
+  };
+
   double last_report = -1e9;
   std::int64_t last_sync = updates();
-  while (env_steps_ < config_.train.total_env_steps && !stop.load()) {
-    if (config_.train.max_wall_s > 0 && nowSeconds() - start_wall_ > config_.train.max_wall_s) break;
-    bool worked = false;
-    int from = 0;
-    for (int k = 0; k < 64 && env_steps_ < config_.train.total_env_steps && c.poll(distributed::kEpisode, msg, &from); ++k) {
-      last_seen[static_cast<std::size_t>(from)] = nowSeconds();
-      ingest(msg, from);
-      worked = true;
-    }
-    heartbeats();
-    // One update at a time, so that episodes keep coming in between: the replay ratio
-    // train.updates_per_step is an upper bound the learner keeps when it is fast enough.
-    if (update_debt_ >= 1.0 && agent_->canUpdate()) {
-      rl::setThreads(config_.train.threads);
-      dqnUpdate();
-      worked = true;
-    }
-    if (updates() - last_sync >= config_.train.sync_every) {
-      // An actor still taking the previous weights gets the next ones.
-      std::vector<std::uint8_t> weights;
-      for (int r = 1; r < c.size(); ++r) {
-        if (!c.idle(r)) continue;
-        if (weights.empty()) weights = weightsMessage(0);
-        c.isend(r, distributed::kWeights, weights);
+  try {
+    while (env_steps_ < config_.train.total_env_steps && !stop.load()) {
+      if (config_.train.max_wall_s > 0 && nowSeconds() - start_wall_ > config_.train.max_wall_s)
+        break;
+      bool worked = false;
+      int from = 0;
+      for (int k = 0; k < 64 && env_steps_ < config_.train.total_env_steps &&
+                      c.poll(distributed::kEpisode, msg, &from);
+           ++k) {
+        last_seen[static_cast<std::size_t>(from)] = nowSeconds();
+        ingest(msg, from);
+        worked = true;
       }
-      last_sync = updates();
-    }
-    // The learner's own work: the actors' silence meanwhile does not count.
-    if (evaluateAndCheckpointWhenDue()) {
       heartbeats();
-      std::fill(last_seen.begin(), last_seen.end(), nowSeconds());
+      // One update at a time, so that episodes keep coming in between: the replay ratio
+      // train.updates_per_step is an upper bound the learner keeps when it is fast enough.
+      if (update_debt_ >= 1.0 && agent_->canUpdate()) {
+        rl::setThreads(config_.train.threads);
+        dqnUpdate();
+        worked = true;
+      }
+      if (updates() - last_sync >= config_.train.sync_every) {
+        // An actor still taking the previous weights gets the next ones.
+        std::vector<std::uint8_t> weights;
+        for (int r = 1; r < c.size(); ++r) {
+          if (!c.idle(r)) continue;
+          if (weights.empty()) weights = weightsMessage(0);
+          c.isend(r, distributed::kWeights, weights);
+        }
+        last_sync = updates();
+      }
+      // The learner's own work: the actors' silence meanwhile does not count.
+      if (evaluateAndCheckpointWhenDue()) {
+        heartbeats();
+        std::fill(last_seen.begin(), last_seen.end(), nowSeconds());
+      }
+      if (const int r = silentRank()) {
+        char what[160];
+        std::snprintf(
+            what, sizeof what,
+            "actor rank %d sent nothing for %g s (train.actor_timeout_s): it died or hangs", r,
+            timeout);
+        lost(what);
+      }
+      const double now = nowSeconds();
+      if (report && now - last_report >= report_every_s) {
+        report(progressSince(steps_at_start));
+        last_report = now;
+      }
+      if (!worked) std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-    if (const int r = silentRank()) {
-      char what[160];
-      std::snprintf(what, sizeof what, "actor rank %d sent nothing for %g s (train.actor_timeout_s): it died or hangs",
-                    r, timeout);
-      lost(what);
-    }
-    const double now = nowSeconds();
-    if (report && now - last_report >= report_every_s) {
-      report(progressSince(steps_at_start));
-      last_report = now;
-    }
-    if (!worked) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  } catch (const distributed::Abandoned& e) {
+    abandoned(e);
   }
 
   // A signal: mpirun sends SIGTERM to every rank when one dies or it is interrupted, and
@@ -247,18 +284,26 @@ void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void
   const double since = nowSeconds();
   for (;;) {
     int from = 0;
-    while (c.poll(distributed::kEpisode, msg, &from)) {
+    try {
+      while (c.poll(distributed::kEpisode, msg, &from)) {
+      }
+      heartbeats();
+      while (c.poll(distributed::kDone, msg, &from)) done[static_cast<std::size_t>(from)] = true;
+    } catch (const distributed::Abandoned& e) {
+      abandoned(e);
+      writeCheckpoint();  // a signal meanwhile
+      return;
     }
-    heartbeats();
-    while (c.poll(distributed::kDone, msg, &from)) done[static_cast<std::size_t>(from)] = true;
     const auto missing = std::find(done.begin(), done.end(), false);
     if (missing == done.end()) break;
     if (nowSeconds() - since > timeout) {
-      lost("actor rank " + std::to_string(missing - done.begin()) + " did not stop within train.actor_timeout_s");
+      lost("actor rank " + std::to_string(missing - done.begin()) +
+           " did not stop within train.actor_timeout_s");
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
-  if (!c.wait(timeout)) lost("an actor did not take the learner's last messages within train.actor_timeout_s");
+  if (!c.wait(timeout))
+    lost("an actor did not take the learner's last messages within train.actor_timeout_s");
   finishRun(steps_at_start, report);
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,14 @@ enum Tag : int {
   kStop = 5,       ///< learner → actor: finish
   kDone = 6,       ///< actor → learner: finished
   kResults = 7,    ///< evaluation rank → rank 0: the results of its episodes
+};
+
+/// Thrown by Comm::poll and Comm::receive when the abandon test gave up on a message under way.
+class Abandoned : public std::runtime_error {
+ public:
+  Abandoned(int source, double waited_s);
+  int source;       ///< the sender's rank
+  double waited_s;  ///< how long the message had been under way
 };
 
 /// MPI_COMM_WORLD when launched by MPI (MPI_Init on construction, MPI_Finalize on
@@ -56,6 +66,11 @@ class Comm {
   bool poll(Tag tag, std::vector<std::uint8_t>& bytes, int* from = nullptr, int source = -1);
   /// Receives the next message with `tag` from `source` (-1: any), waiting for it.
   void receive(Tag tag, std::vector<std::uint8_t>& bytes, int* from = nullptr, int source = -1);
+  /// A test, asked while a matched message is still arriving, with the seconds it has taken so
+  /// far: true gives the message up (poll and receive throw Abandoned). Without one a receive
+  /// waits for as long as it takes. A sender killed mid-message (shared memory that reads the
+  /// sender's pages) leaves its message unfinished for ever: the test is the way out.
+  void setAbandon(std::function<bool(double)> test) { abandon_ = std::move(test); }
   /// Ends every process of the run with `code` (MPI_Abort); exit(code) for one process.
   [[noreturn]] void abort(int code);
 
@@ -64,6 +79,9 @@ class Comm {
   int rank_ = 0, size_ = 1;
   bool initialized_ = false;
   std::vector<Pending*> pending_;
+  std::function<bool(double)> abandon_;
+  std::vector<std::vector<std::uint8_t>> abandoned_;  // buffers of given-up receives, kept for MPI
+  void receiveProbed(const void* status, Tag tag, std::vector<std::uint8_t>& bytes, int* from);
 };
 
 /// Little-endian byte packing for messages (x86-64 host order).
