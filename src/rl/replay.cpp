@@ -140,6 +140,16 @@ TensorRecord raw(const std::string& name, DType dt, const std::vector<T>& v) {
   if (!v.empty()) std::memcpy(t.data.data(), v.data(), t.data.size());
   return t;
 }
+// A record of `v`'s bytes without a copy: valid while `v` is unchanged (a checkpoint written at once).
+template <typename T>
+TensorRecord rawView(const std::string& name, DType dt, const std::vector<T>& v) {
+  TensorRecord t;
+  t.name = name;
+  t.dtype = dt;
+  t.shape = {static_cast<std::uint64_t>(v.size() * sizeof(T) / dtypeSize(dt))};
+  t.view = reinterpret_cast<const std::uint8_t*>(v.data());
+  return t;
+}
 template <typename T>
 void unraw(const Container& c, const std::string& name, DType dt, std::vector<T>& v) {
   const TensorRecord* t = c.find(name);
@@ -152,17 +162,15 @@ void unraw(const Container& c, const std::string& name, DType dt, std::vector<T>
 
 void SequenceReplay::save(std::vector<TensorRecord>& out) const {
   // The buffers are stored whole (slot order); little-endian hosts only (as writeContainer).
-  out.push_back(raw("replay.maps", DType::UInt8, maps_));
-  out.push_back(raw("replay.states", DType::Float32, states_));
-  out.push_back(raw("replay.rnn", DType::Float32, rnn_));
-  out.push_back(raw("replay.actions", DType::Int32, actions_));
+  out.push_back(rawView("replay.maps", DType::UInt8, maps_));
+  out.push_back(rawView("replay.states", DType::Float32, states_));
+  out.push_back(rawView("replay.rnn", DType::Float32, rnn_));
+  out.push_back(rawView("replay.actions", DType::Int32, actions_));
   // int8 labels as their two's-complement bytes (−1 = 0xFF): the container has no int8 type
-  std::vector<std::uint8_t> teacher_bytes(teachers_.size());
-  if (!teachers_.empty()) std::memcpy(teacher_bytes.data(), teachers_.data(), teachers_.size());
-  out.push_back(raw("replay.teachers", DType::UInt8, teacher_bytes));
-  out.push_back(raw("replay.rewards", DType::Float32, rewards_));
-  out.push_back(raw("replay.flags", DType::UInt8, flags_));
-  out.push_back(raw("replay.starts", DType::UInt64, starts_));
+  out.push_back(rawView("replay.teachers", DType::UInt8, teachers_));
+  out.push_back(rawView("replay.rewards", DType::Float32, rewards_));
+  out.push_back(rawView("replay.flags", DType::UInt8, flags_));
+  out.push_back(rawView("replay.starts", DType::UInt64, starts_));
   const auto rs = rng_.state();
   std::vector<std::uint64_t> counters{config_.capacity, next_, size_, open_ ? 1u : 0u, current_start_,
                                       rs[0], rs[1], rs[2], rs[3]};

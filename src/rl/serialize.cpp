@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -21,17 +22,18 @@ constexpr std::size_t kHeader = 8 + 4 + 4 + 8;  // magic, version, flags, payloa
 // Guards against absurd sizes in a corrupt file before anything is allocated.
 constexpr std::uint64_t kMaxName = 4096, kMaxDims = 8;
 
-std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
+// CRC-32 (IEEE) continued from `c` (start with 0; the result of one call continues in the next).
+std::uint32_t crc32(std::uint32_t c, const std::uint8_t* p, std::size_t n) {
   static const auto table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
+      std::uint32_t v = i;
+      for (int k = 0; k < 8; ++k) v = (v & 1) ? 0xEDB88320u ^ (v >> 1) : v >> 1;
+      t[i] = v;
     }
     return t;
   }();
-  std::uint32_t c = 0xFFFFFFFFu;
+  c ^= 0xFFFFFFFFu;
   for (std::size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
@@ -113,94 +115,157 @@ const TensorRecord* Container::find(const std::string& name) const {
 
 void writeContainer(const std::string& path, const Container& c) {
   if (!hostIsLittleEndian()) throw FormatError("writeContainer: big-endian hosts are not supported");
-  Writer w;
-  w.str(c.architecture);
-  w.str(c.metadata);
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(c.tensors.size()));
+  // The payload as parts: small headers here, the tensors' bytes where they are (no copy of a
+  // large buffer, such as a checkpoint's replay).
+  std::deque<Writer> heads;
+  std::vector<std::string_view> parts;
+  auto view = [](const void* p, std::size_t n) { return std::string_view(static_cast<const char*>(p), n); };
+  heads.emplace_back();
+  heads.back().str(c.architecture);
+  heads.back().str(c.metadata);
+  heads.back().put<std::uint32_t>(static_cast<std::uint32_t>(c.tensors.size()));
   for (const auto& t : c.tensors) {
-    if (t.data.size() != t.elements() * dtypeSize(t.dtype))
+    const std::uint64_t n = t.elements() * dtypeSize(t.dtype);
+    if (!t.view && t.data.size() != n)
       throw FormatError("writeContainer: tensor '" + t.name + "' has " + std::to_string(t.data.size()) +
                         " bytes for " + std::to_string(t.elements()) + " elements");
+    Writer& w = heads.back();
     w.str(t.name);
     w.put<std::uint8_t>(static_cast<std::uint8_t>(t.dtype));
     w.put<std::uint8_t>(static_cast<std::uint8_t>(t.shape.size()));
     for (auto d : t.shape) w.put<std::uint64_t>(d);
-    w.bytes(t.data.data(), t.data.size());
+    parts.push_back(view(w.b.data(), w.b.size()));
+    parts.push_back(view(t.view ? t.view : t.data.data(), static_cast<std::size_t>(n)));
+    heads.emplace_back();
+  }
+  parts.push_back(view(heads.back().b.data(), heads.back().b.size()));
+  std::uint64_t payload = 0;
+  std::uint32_t crc = 0;
+  for (const auto& part : parts) {
+    payload += part.size();
+    crc = crc32(crc, reinterpret_cast<const std::uint8_t*>(part.data()), part.size());
   }
   Writer h;
   h.bytes(c.kind == FileKind::Model ? kMagicModel : kMagicCheckpoint, 8);
   h.put<std::uint32_t>(kFormatVersion);
   h.put<std::uint32_t>(0);  // flags, reserved
-  h.put<std::uint64_t>(w.b.size());
+  h.put<std::uint64_t>(payload);
   Writer tail;
-  tail.put<std::uint32_t>(crc32(w.b.data(), w.b.size()));
-
-  auto view = [](const Writer& part) {
-    return std::string_view(reinterpret_cast<const char*>(part.b.data()), part.b.size());
-  };
-  core::writeFileAtomically<FormatError>(path, {view(h), view(w), view(tail)});
+  tail.put<std::uint32_t>(crc);
+  parts.insert(parts.begin(), view(h.b.data(), h.b.size()));
+  parts.push_back(view(tail.b.data(), tail.b.size()));
+  core::writeFileAtomically<FormatError>(path, parts);
 }
 
 Container readContainer(const std::string& path, FileKind expected) {
+  // Read in two passes over the file, so that only the tensors are ever held in memory: the
+  // checksum first (a damaged file is named as such before its contents are believed), then
+  // the contents, each tensor's bytes read straight into it.
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw FormatError(path + ": is a folder, not a drqn file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw FormatError("cannot open '" + path + "'");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  Reader r{bytes.data(), bytes.size(), 0, path};
-  if (bytes.size() < 8) throw FormatError(path + ": not a drqn file (only " + std::to_string(bytes.size()) + " bytes)");
-  const bool is_model = std::memcmp(bytes.data(), kMagicModel, 8) == 0;
-  const bool is_ckpt = std::memcmp(bytes.data(), kMagicCheckpoint, 8) == 0;
+  const auto size = static_cast<std::uint64_t>(std::filesystem::file_size(path, ec));
+  if (ec) throw FormatError("cannot read the size of '" + path + "': " + ec.message());
+  std::uint8_t head[kHeader] = {};
+  f.read(reinterpret_cast<char*>(head), static_cast<std::streamsize>(std::min<std::uint64_t>(size, kHeader)));
+  if (size < 8) throw FormatError(path + ": not a drqn file (only " + std::to_string(size) + " bytes)");
+  const bool is_model = std::memcmp(head, kMagicModel, 8) == 0;
+  const bool is_ckpt = std::memcmp(head, kMagicCheckpoint, 8) == 0;
   if (!is_model && !is_ckpt) throw FormatError(path + ": not a drqn model or checkpoint file (bad magic)");
   const FileKind kind = is_model ? FileKind::Model : FileKind::Checkpoint;
   if (kind != expected)
     throw FormatError(path + ": is a " + (is_model ? "model" : "checkpoint") + " file, expected a " +
                       (expected == FileKind::Model ? "model" : "checkpoint") + " file");
-  r.pos = 8;
+  Reader r{head, static_cast<std::size_t>(std::min<std::uint64_t>(size, kHeader)), 8, path};
   const auto version = r.get<std::uint32_t>("version");
   if (version != kFormatVersion)
     throw FormatError(path + ": format version " + std::to_string(version) + ", this build reads version " +
                       std::to_string(kFormatVersion));
   r.get<std::uint32_t>("flags");
   const auto payload = r.get<std::uint64_t>("payload length");
-  if (payload > bytes.size() || bytes.size() - kHeader < payload + 4)
+  if (payload > size || size - kHeader < payload + 4)
     throw FormatError(path + ": truncated (header announces " + std::to_string(payload + kHeader + 4) +
-                      " bytes, file has " + std::to_string(bytes.size()) + ")");
-  if (bytes.size() != kHeader + payload + 4)
-    throw FormatError(path + ": " + std::to_string(bytes.size() - kHeader - payload - 4) +
-                      " unexpected bytes after the checksum");
-  std::uint32_t stored = 0;
-  for (int i = 0; i < 4; ++i) stored |= static_cast<std::uint32_t>(bytes[kHeader + payload + i]) << (8 * i);
-  if (crc32(bytes.data() + kHeader, payload) != stored) throw FormatError(path + ": corrupt (checksum mismatch)");
+                      " bytes, file has " + std::to_string(size) + ")");
+  if (size != kHeader + payload + 4)
+    throw FormatError(path + ": " + std::to_string(size - kHeader - payload - 4) + " unexpected bytes after the checksum");
 
-  Reader p{bytes.data() + kHeader, payload, 0, path};
+  // Pass 1: the checksum, in chunks.
+  {
+    std::vector<std::uint8_t> chunk(1u << 20);
+    std::uint32_t crc = 0;
+    for (std::uint64_t left = payload; left > 0;) {
+      const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(left, chunk.size()));
+      if (!f.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(n)))
+        throw FormatError(path + ": read failed");
+      crc = crc32(crc, chunk.data(), n);
+      left -= n;
+    }
+    std::uint8_t tail[4];
+    if (!f.read(reinterpret_cast<char*>(tail), 4)) throw FormatError(path + ": read failed");
+    std::uint32_t stored = 0;
+    for (int i = 0; i < 4; ++i) stored |= static_cast<std::uint32_t>(tail[i]) << (8 * i);
+    if (crc != stored) throw FormatError(path + ": corrupt (checksum mismatch)");
+  }
+
+  // Pass 2: the contents. Small fields go through `buffer` (a window on the payload); tensor
+  // bytes are read into their tensor directly.
+  f.clear();
+  f.seekg(static_cast<std::streamoff>(kHeader));
+  std::uint64_t pos = 0;  // offset in the payload
+  std::vector<std::uint8_t> buffer;
+  auto fill = [&](std::uint64_t k, const char* what) -> const std::uint8_t* {
+    if (k > payload - pos)
+      throw FormatError(path + ": truncated or corrupt (" + what + " needs " + std::to_string(k) +
+                        " bytes at offset " + std::to_string(pos) + ", " + std::to_string(payload - pos) + " left)");
+    buffer.resize(static_cast<std::size_t>(k));
+    if (k && !f.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>(k)))
+      throw FormatError(path + ": read failed");
+    pos += k;
+    return buffer.data();
+  };
+  auto get = [&](auto zero, const char* what) {
+    using T = decltype(zero);
+    Reader one{fill(sizeof(T), what), sizeof(T), 0, path};
+    return one.template get<T>(what);
+  };
+  auto str = [&](const char* what, std::uint64_t max) {
+    const auto len = get(std::uint32_t{}, what);
+    if (len > max) throw FormatError(path + ": corrupt (" + what + " length " + std::to_string(len) + ")");
+    const auto* p = fill(len, what);
+    return std::string(reinterpret_cast<const char*>(p), len);
+  };
   Container c;
   c.kind = kind;
-  c.architecture = p.str("architecture", payload);
-  c.metadata = p.str("metadata", payload);
-  const auto count = p.get<std::uint32_t>("tensor count");
+  c.architecture = str("architecture", payload);
+  c.metadata = str("metadata", payload);
+  const auto count = get(std::uint32_t{}, "tensor count");
   for (std::uint32_t i = 0; i < count; ++i) {
     TensorRecord t;
-    t.name = p.str("tensor name", kMaxName);
-    const auto dt = p.get<std::uint8_t>("dtype");
+    t.name = str("tensor name", kMaxName);
+    const auto dt = get(std::uint8_t{}, "dtype");
     if (dt < 1 || dt > 4) throw FormatError(path + ": tensor '" + t.name + "' has unknown dtype " + std::to_string(dt));
     t.dtype = static_cast<DType>(dt);
-    const auto nd = p.get<std::uint8_t>("rank");
+    const auto nd = get(std::uint8_t{}, "rank");
     if (nd > kMaxDims) throw FormatError(path + ": tensor '" + t.name + "' has rank " + std::to_string(nd));
     std::uint64_t n = 1;
     for (int d = 0; d < nd; ++d) {
-      t.shape.push_back(p.get<std::uint64_t>("dimension"));
+      t.shape.push_back(get(std::uint64_t{}, "dimension"));
       if (t.shape.back() != 0 && n > payload / t.shape.back())
         throw FormatError(path + ": tensor '" + t.name + "' is larger than the file");
       n *= t.shape.back();
     }
     const std::uint64_t nbytes = n * dtypeSize(t.dtype);
-    p.need(nbytes, "tensor data");
-    t.data.assign(p.p + p.pos, p.p + p.pos + nbytes);
-    p.pos += nbytes;
+    if (nbytes > payload - pos)
+      throw FormatError(path + ": truncated or corrupt (tensor data needs " + std::to_string(nbytes) +
+                        " bytes at offset " + std::to_string(pos) + ", " + std::to_string(payload - pos) + " left)");
+    t.data.resize(static_cast<std::size_t>(nbytes));
+    if (nbytes && !f.read(reinterpret_cast<char*>(t.data.data()), static_cast<std::streamsize>(nbytes)))
+      throw FormatError(path + ": read failed");
+    pos += nbytes;
     c.tensors.push_back(std::move(t));
   }
-  if (p.pos != payload) throw FormatError(path + ": corrupt (" + std::to_string(payload - p.pos) + " stray bytes)");
+  if (pos != payload) throw FormatError(path + ": corrupt (" + std::to_string(payload - pos) + " stray bytes)");
   return c;
 }
 

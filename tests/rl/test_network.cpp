@@ -361,6 +361,34 @@ TEST(ModelFile, BadFilesGiveClearErrors) {
   std::remove(bad.c_str());
 }
 
+TEST(ModelFile, AViewedTensorWritesTheSameBytesAsItsCopy) {
+  // A checkpoint's replay is written from its own buffers (TensorRecord::view), not a copy.
+  Network<float> net(small(drqnConfig()), 3);
+  Container copied;
+  copied.kind = FileKind::Checkpoint;
+  copied.metadata = "k=v\n";
+  appendParameters(net, "", copied.tensors);
+  Container viewed = copied;
+  std::vector<std::vector<std::uint8_t>> kept;
+  for (auto& t : viewed.tensors) {
+    kept.push_back(std::move(t.data));
+    t.data.clear();
+    t.view = kept.back().data();
+  }
+  const std::string a = tempPath("copied.drqn"), b = tempPath("viewed.drqn");
+  writeContainer(a, copied);
+  writeContainer(b, viewed);
+  EXPECT_EQ(readAll(a), readAll(b));
+  const Container back = readContainer(b, FileKind::Checkpoint);
+  ASSERT_EQ(back.tensors.size(), copied.tensors.size());
+  for (std::size_t i = 0; i < back.tensors.size(); ++i) {
+    EXPECT_EQ(back.tensors[i].data, copied.tensors[i].data) << copied.tensors[i].name;
+    EXPECT_EQ(back.tensors[i].view, nullptr);
+  }
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}
+
 TEST(ModelFile, LayoutIsRowMajorLittleEndian) {
   // A reader in another language relies on this: check the bytes of one known tensor.
   NetworkConfig c = small(dqnConfig(1));

@@ -135,8 +135,8 @@ inline void writeAtomically(const std::string& path, const std::function<void(co
 
 /// writeAtomically of `parts`, one after the other, as the file's bytes. Throws E (FileError by
 /// default) whose message names `path` and the reason.
-template <class E = FileError>
-void writeFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts) {
+template <class E = FileError, class Parts>
+void writeFileAtomicallyParts(const std::string& path, const Parts& parts) {
   try {
     writeAtomically(path, [&](const std::string& tmp) {
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
@@ -148,6 +148,17 @@ void writeFileAtomically(const std::string& path, std::initializer_list<std::str
   } catch (const FileError& e) {
     throw E(e.what());
   }
+}
+
+template <class E = FileError>
+void writeFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts) {
+  writeFileAtomicallyParts<E>(path, parts);
+}
+
+/// writeFileAtomically of parts gathered at run time.
+template <class E = FileError>
+void writeFileAtomically(const std::string& path, const std::vector<std::string_view>& parts) {
+  writeFileAtomicallyParts<E>(path, parts);
 }
 
 template <class E = FileError>

@@ -86,7 +86,8 @@ class SequenceReplay {
   /// Teacher's action recorded with transition g (−1: none).
   int teacher(std::uint64_t g) const { return teachers_[slot(g)]; }
 
-  /// Appends the stored frames and counters (for checkpoints) as tensors named "replay.*".
+  /// Appends the stored frames and counters (for checkpoints) as tensors named "replay.*"; the
+  /// large ones view this replay's buffers (TensorRecord::view): write them before it changes.
   void save(std::vector<TensorRecord>& out) const;
   /// Restores save(); throws FormatError when the tensors do not fit this config. A checkpoint
   /// written before teacher labels existed (no "replay.teachers") loads with every label −1.

@@ -27,6 +27,9 @@ struct TensorRecord {
   DType dtype = DType::Float32;
   std::vector<std::uint64_t> shape;
   std::vector<std::uint8_t> data;  ///< raw little-endian bytes, product(shape)·dtypeSize
+  /// When set, the bytes writeContainer writes instead of `data`: product(shape)·dtypeSize bytes
+  /// that the caller keeps alive until the write returns (a large buffer written without a copy).
+  const std::uint8_t* view = nullptr;
   std::uint64_t elements() const;
 };
 
