@@ -145,9 +145,15 @@ TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
   EXPECT_DOUBLE_EQ(two.train.coffee_share, 0.3);
 }
 
-// drqn.yaml, the configuration of the shipped model, is cpu-2h.yaml.
-TEST(Configs, ShippedModelsConfigurationIsTheTwoHourRun) {
-  EXPECT_EQ(differences(load("cpu-2h.yaml"), load("drqn.yaml")), std::set<std::string>{});
+// drqn.yaml, the configuration of the shipped model, is drqn-oracle-commit.yaml: the oracle's
+// committing clone, within the two-hour budget on one thread.
+TEST(Configs, ShippedModelsConfigurationIsTheCommittingClone) {
+  const TrainConfig shipped = load("drqn.yaml");
+  EXPECT_EQ(differences(load("drqn-oracle-commit.yaml"), shipped), std::set<std::string>{});
+  EXPECT_EQ(shipped.train.teacher, "oracle");
+  EXPECT_DOUBLE_EQ(shipped.oracle.commit_m, 0.1);
+  EXPECT_EQ(shipped.train.threads, 1);
+  EXPECT_LE(shipped.train.max_wall_s, 7200);
 }
 
 // Each configuration written by inheritance resolves to what its former full copy
