@@ -1,6 +1,7 @@
-// Under `mpirun -np 2`: rank 1 starts sending rank 0 a 64 MB message and is killed by rank 0
-// before the message has crossed; rank 0's receive has to give up (Comm::setAbandon) instead of
-// waiting for ever. Prints "given up: ..." or what went otherwise (test Mpi.AReceive...).
+// Under `mpirun -np 2`: rank 1 starts sending rank 0 a 64 MB message, then its pid, and is
+// killed by rank 0 before the large message has crossed; rank 0's receive has to give up
+// (Comm::setAbandon) instead of waiting for ever. Prints "given up: ..." or what went otherwise
+// (test Mpi.AReceive...).
 #include "drqn/nav/distributed/comm.hpp"
 
 #include <algorithm>
@@ -43,15 +44,16 @@ int main(int argc, char** argv) {
     const auto pid = static_cast<long>(getpid());
     std::vector<std::uint8_t> id(reinterpret_cast<const std::uint8_t*>(&pid),
                                  reinterpret_cast<const std::uint8_t*>(&pid) + sizeof pid);
-    c.send(0, tag::kHeartbeat, id);
+    // The large message first: its header is matched at rank 0 before the small one after it
+    // (MPI keeps one sender's messages in order), so rank 0 holds the header once it has the pid.
     c.isend(0, tag::kEpisode, std::vector<std::uint8_t>(64u << 20, 7));
+    c.send(0, tag::kHeartbeat, id);
     std::this_thread::sleep_for(std::chrono::seconds(60));  // killed long before
     return 3;
   }
   c.receive(tag::kHeartbeat, msg, nullptr, 1);
   long pid = 0;
   std::copy(msg.begin(), msg.end(), reinterpret_cast<std::uint8_t*>(&pid));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // rank 1's header on its way
   kill(static_cast<pid_t>(pid), SIGKILL);
   while (!dead(pid)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   c.setAbandon([](double waited) { return waited > 1.0; });
