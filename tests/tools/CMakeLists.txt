@@ -31,5 +31,7 @@ if(DRQN_HAVE_MPI AND MPIEXEC_EXECUTABLE AND TARGET drqn-train AND TARGET drqn-ev
                                                    DRQN_ABANDON_PROBE="$<TARGET_FILE:mpi_abandon_probe>")
   add_executable(mpi_abandon_probe mpi_abandon_probe.cpp)
   target_link_libraries(mpi_abandon_probe PRIVATE drqn::nav)
+  drqn_warnings(mpi_abandon_probe)
+  drqn_sanitize(mpi_abandon_probe)
   add_dependencies(test_tool_mpi drqn-train drqn-eval mpi_abandon_probe)
 endif()
