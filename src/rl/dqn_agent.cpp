@@ -42,6 +42,22 @@ void DqnConfig::validate() const {
   if (velocity_shuffle > 0 && network.state_dim < 4)
     throw ConfigError("DqnConfig: velocity_shuffle needs the velocities at state entries 2 and 3, but state_dim is " +
                       std::to_string(network.state_dim));
+  if (!(mirror >= 0 && mirror <= 1))
+    throw ConfigError("DqnConfig: mirror must be in [0, 1], got " + std::to_string(mirror));
+  if (mirror > 0) {
+    if (network.state_dim < 4)
+      throw ConfigError("DqnConfig: mirror needs the bearing and ω at state entries 1 and 3, but state_dim is " +
+                        std::to_string(network.state_dim));
+    if (stored_state) throw ConfigError("DqnConfig: mirror cannot be used with stored_state");
+    if (static_cast<int>(mirror_actions.size()) != network.num_actions)
+      throw ConfigError("DqnConfig: mirror needs mirror_actions for " + std::to_string(network.num_actions) +
+                        " actions, got " + std::to_string(mirror_actions.size()));
+    for (int a = 0; a < network.num_actions; ++a) {
+      const int m = mirror_actions[static_cast<std::size_t>(a)];
+      if (m < 0 || m >= network.num_actions || mirror_actions[static_cast<std::size_t>(m)] != a)
+        throw ConfigError("DqnConfig: mirror_actions is not an involution at action " + std::to_string(a));
+    }
+  }
   if (margin_decay_updates < 0)
     throw ConfigError("DqnConfig: margin_decay_updates must be >= 0, got " + std::to_string(margin_decay_updates));
 }
@@ -170,7 +186,28 @@ void DqnAgent::fillWindows(Workspace<float>& ws, bool next, int first_step, int 
     fillSample<float>(
         n, steps, B, b, [&](int j) { return replay_.map(replay_.windowFrame(g, total, first_step + j)); },
         [&](int j) { return replay_.state(replay_.windowFrame(g, total, first_step + j)); }, ws);
+    if (!mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]) {
+      const int C = n.frames_per_step, W = n.map_width;
+      for (int s = 0; s < steps; ++s) {
+        const Eigen::Index col = static_cast<Eigen::Index>(s) * B + b;
+        float* m = ws.maps.col(col).data();
+        for (int r = 0; r < n.map_height; ++r)
+          for (int x = 0; x < W / 2; ++x)
+            std::swap_ranges(m + (static_cast<std::ptrdiff_t>(r) * W + x) * C,
+                             m + (static_cast<std::ptrdiff_t>(r) * W + x + 1) * C,
+                             m + (static_cast<std::ptrdiff_t>(r) * W + W - 1 - x) * C);
+        ws.states(1, col) = -ws.states(1, col);
+        ws.states(3, col) = -ws.states(3, col);
+      }
+    }
   }
+}
+
+int DqnAgent::action(int b) const {
+  const int a = batch_[static_cast<std::size_t>(b)].action;
+  return !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]
+             ? config_.mirror_actions[static_cast<std::size_t>(a)]
+             : a;
 }
 
 void DqnAgent::shuffleVelocities(Workspace<float>& ws, int steps) {
@@ -230,6 +267,11 @@ UpdateStats DqnAgent::update() {
   replay_.sample(static_cast<std::size_t>(B), batch_, config_.n_step, config_.gamma);
   const bool stored = config_.stored_state;
   const int first = stored ? config_.burn_in : 0;
+  mirrored_.clear();
+  if (config_.mirror > 0) {
+    mirrored_.resize(static_cast<std::size_t>(B));
+    for (auto& m : mirrored_) m = rng_.uniform() < config_.mirror;
+  }
 
   // online network on the windows ending at the sampled frames (with gradient)
   if (stored) burnIn(online_, false, h0_, c0_);
@@ -238,7 +280,7 @@ UpdateStats DqnAgent::update() {
   online_.forward(ws_cur_, B, stored ? &h0_ : nullptr, stored ? &c0_ : nullptr);
 
   pred_.resize(B);
-  for (int b = 0; b < B; ++b) pred_(b) = ws_cur_.out(batch_[static_cast<std::size_t>(b)].action, b);
+  for (int b = 0; b < B; ++b) pred_(b) = ws_cur_.out(action(b), b);
   UpdateStats st;
   st.mean_q = pred_.cast<double>().mean();
   dq_.setZero(config_.network.num_actions, B);
@@ -264,13 +306,19 @@ UpdateStats DqnAgent::update() {
       st.loss *= config_.td_weight;
       grad_ *= static_cast<float>(config_.td_weight);
     }
-    for (int b = 0; b < B; ++b) dq_(batch_[static_cast<std::size_t>(b)].action, b) = grad_(b);
+    for (int b = 0; b < B; ++b) dq_(action(b), b) = grad_(b);
   }
   // DQfD large-margin term on the labelled samples, at the window's last step like the TD loss
   const double margin_weight = config_.marginWeight(updates_);
   if (margin_weight > 0) {
     teacher_.resize(static_cast<std::size_t>(B));
-    for (int b = 0; b < B; ++b) teacher_[static_cast<std::size_t>(b)] = batch_[static_cast<std::size_t>(b)].teacher;
+    for (int b = 0; b < B; ++b) {
+      const int e = batch_[static_cast<std::size_t>(b)].teacher;
+      teacher_[static_cast<std::size_t>(b)] =
+          e >= 0 && !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]
+              ? config_.mirror_actions[static_cast<std::size_t>(e)]
+              : e;
+    }
     st.margin_loss = largeMarginLoss<float>(ws_cur_.out, teacher_, static_cast<float>(config_.margin), dq_margin_,
                                             &st.labelled, &st.agreed);
     if (st.labelled > 0) {

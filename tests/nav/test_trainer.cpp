@@ -83,6 +83,23 @@ TEST(TrainConfig, BadValuesNameTheKey) {
             "no error");
 }
 
+TEST(TrainConfig, MirrorUsesTheRobotsMirrorTable) {
+  EXPECT_TRUE(TrainConfig::fromYaml(YAML::Load("{}")).dqnAgent().mirror_actions.empty());
+  const rl::DqnConfig a = TrainConfig::fromYaml(YAML::Load("{agent: {mirror: 0.5}}")).dqnAgent();
+  EXPECT_DOUBLE_EQ(a.mirror, 0.5);
+  ASSERT_EQ(a.mirror_actions.size(), 28u);
+  for (int v = 0; v < 4; ++v)
+    for (int w = 0; w < 7; ++w) EXPECT_EQ(a.mirror_actions[static_cast<std::size_t>(7 * v + w)], 7 * v + 6 - w);
+  for (const char* bad : {"{agent: {mirror: 1.5}}", "{agent: {mirror: 0.5, stored_state: true}}"}) {
+    try {
+      TrainConfig::fromYaml(YAML::Load(bad));
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("agent.mirror"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TrainConfig, MixingAfterTheCurriculumWaitsForTheFinalLevel) {
   TrainConfig c = TrainConfig::fromYaml(YAML::Load("{train: {office_share: 0.25, coffee_share: 0.25}}"));
   const int last = c.env.scenario.random.finalLevel();

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 using namespace drqn::rl;
@@ -532,6 +533,101 @@ TEST(DqnAgent, VelocityShuffleLearnsFromTheBearingNotFromTheLastTurn) {
   bad = copycatConfig(0.5);
   bad.network.state_dim = 1;
   EXPECT_THROW(bad.validate(), ConfigError);
+}
+
+// 6×6 maps, [distance, bearing, v, ω], 6 actions = 2 speeds × 3 turns (mirror: turn ↔ −turn).
+DqnConfig mirrorConfig(bool lstm, double mirror) {
+  DqnConfig c = memoryConfig(lstm, 13);
+  if (!lstm) c.network.frames_per_step = 3;  // channels of one step swapped together
+  c.network.state_dim = 4;
+  c.network.num_actions = 6;
+  c.network.dueling = true;
+  c.batch_size = 16;
+  c.n_step = 2;
+  c.margin_weight = 1.0;
+  c.mirror = mirror;
+  c.mirror_actions = {2, 1, 0, 5, 4, 3};
+  return c;
+}
+
+// Random episodes (maps, states, actions, labels, rewards from `seed`), fed as drawn or as
+// their mirror images.
+void feedRandomEpisodes(DqnAgent& agent, bool mirrored, std::uint64_t seed) {
+  Rng rng(seed);
+  const int mirror_of[6] = {2, 1, 0, 5, 4, 3};
+  std::vector<std::uint8_t> map(36);
+  std::vector<float> st(4);
+  auto frame = [&] {
+    for (auto& m : map) m = static_cast<std::uint8_t>(rng.uniformInt(4) * 85);
+    st = {static_cast<float>(rng.uniform() * 3), static_cast<float>(rng.uniform() * 6 - 3),
+          static_cast<float>(rng.uniform() * 0.6), static_cast<float>(rng.uniform() * 1.8 - 0.9)};
+    if (mirrored) {
+      for (int r = 0; r < 6; ++r) std::reverse(map.begin() + r * 6, map.begin() + r * 6 + 6);
+      st[1] = -st[1];
+      st[3] = -st[3];
+    }
+    return Frame{map.data(), map.size(), st.data(), st.size()};
+  };
+  for (int e = 0; e < 12; ++e) {
+    agent.beginEpisode(frame());
+    const int len = 3 + static_cast<int>(rng.uniformInt(6));
+    for (int t = 0; t < len; ++t) {
+      int a = static_cast<int>(rng.uniformInt(6));
+      int label = rng.uniform() < 0.3 ? -1 : static_cast<int>(rng.uniformInt(6));
+      const auto reward = static_cast<float>(rng.uniform() * 2 - 1);
+      if (mirrored) {
+        a = mirror_of[a];
+        if (label >= 0) label = mirror_of[label];
+      }
+      agent.observe(a, reward, t + 1 == len && e % 2 == 0, frame(), label);
+    }
+  }
+}
+
+TEST(DqnAgent, MirroredUpdateIsTheUpdateOnTheMirroredEpisodes) {
+  // With every sample mirrored, updates on the episodes are bit for bit those of the plain agent
+  // on the episodes' mirror images (maps' columns reversed, bearing and ω negated, actions and
+  // labels mirrored), for a DRQN window of 3 steps and a DQN step of 3 channels alike.
+  for (const bool lstm : {true, false}) {
+    SCOPED_TRACE(lstm);
+    DqnAgent mirroring(mirrorConfig(lstm, 1.0)), plain(mirrorConfig(lstm, 0.0)), unmirrored(mirrorConfig(lstm, 0.0));
+    feedRandomEpisodes(mirroring, false, 5);
+    feedRandomEpisodes(plain, true, 5);
+    feedRandomEpisodes(unmirrored, false, 5);
+    for (int i = 0; i < 6; ++i) {
+      const UpdateStats sm = mirroring.update(), sp = plain.update(), su = unmirrored.update();
+      EXPECT_EQ(sm.loss, sp.loss) << i;
+      EXPECT_EQ(sm.margin_loss, sp.margin_loss) << i;
+      EXPECT_EQ(sm.agreed, sp.agreed) << i;
+      EXPECT_GT(sm.labelled, 0);
+      if (i == 0) {
+        EXPECT_NE(sm.loss, su.loss);  // the mirror image is another sample
+      }
+    }
+    expectSameParameters(mirroring, plain);
+  }
+}
+
+TEST(DqnAgent, MirrorConfigurationErrors) {
+  EXPECT_NO_THROW(mirrorConfig(true, 0.5).validate());
+  DqnConfig bad = mirrorConfig(true, 1.5);
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad = mirrorConfig(true, 0.5);
+  bad.mirror_actions = {2, 1, 0, 5, 4};
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad.mirror_actions = {1, 2, 0, 5, 4, 3};  // a permutation, not an involution
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad.mirror_actions = {2, 1, 0, 5, 4, 6};
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad = mirrorConfig(true, 0.5);
+  bad.network.state_dim = 2;
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad = mirrorConfig(true, 0.5);
+  bad.stored_state = true;
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad = mirrorConfig(true, 0.0);
+  bad.mirror_actions.clear();
+  EXPECT_NO_THROW(bad.validate());
 }
 
 TEST(DqnAgent, CheckpointWithTeacherLabelsResumesExactly) {

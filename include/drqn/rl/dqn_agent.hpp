@@ -60,6 +60,16 @@ struct DqnConfig {
   /// map and the goal (the past-motion dropout of ChauffeurNet, Bansal et al. 2018). 0: off.
   /// Needs state_dim >= 4.
   double velocity_shuffle = 0.0;
+  /// Probability that a sampled window is mirrored left ↔ right for the update: every map's
+  /// columns reversed, the goal bearing and ω (state entries 1 and 3) negated, and the taken and
+  /// the teacher's actions replaced by their mirror images (mirror_actions), at the sampled and
+  /// at the bootstrap frames alike. A mirrored episode is one of the mirrored world, so the
+  /// update sees twice the layouts and the greedy policy learns to be symmetric. 0: off. Needs
+  /// state_dim >= 4, mirror_actions, and no stored_state (stored LSTM states are unmirrored).
+  double mirror = 0.0;
+  /// mirror_actions[a]: the action that is a's mirror image (an involution over num_actions
+  /// actions); empty when mirror is 0.
+  std::vector<int> mirror_actions;
   std::uint64_t seed = 0;
   /// Throws ConfigError naming the first bad value.
   void validate() const;
@@ -149,6 +159,8 @@ class DqnAgent {
   void burnIn(const Network<float>& net, bool next, Matrix<float>& h, Matrix<float>& c);
   /// velocity_shuffle on the first `steps` steps of ws's windows (draws from rng_).
   void shuffleVelocities(Workspace<float>& ws, int steps);
+  /// The taken action of sample b as the update sees it (its mirror image when mirrored).
+  int action(int b) const;
   DqnConfig config_;
   Network<float> online_, target_;
   Optimizer opt_;
@@ -158,6 +170,7 @@ class DqnAgent {
   std::int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
   std::vector<TransitionRef> batch_;
   std::vector<int> teacher_;
+  std::vector<char> mirrored_;  // per sample of the current update
   Workspace<float> ws_cur_, ws_next_, ws_tgt_, ws_burn_;
   Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_, dq_margin_, velocities_;
   Vector<float> y_, pred_, grad_;

@@ -2,6 +2,7 @@
 
 #include "drqn/core/keys.hpp"
 #include "drqn/nav/control/policy.hpp"
+#include "drqn/perception/robot.hpp"
 #include "train_config_keys.hpp"
 
 #include <algorithm>
@@ -180,6 +181,16 @@ rl::PpoConfig TrainConfig::ppoAgent() const {
   return p;
 }
 
+rl::DqnConfig TrainConfig::dqnAgent() const {
+  rl::DqnConfig a = agent;
+  if (a.mirror > 0 && a.mirror_actions.empty() && a.network.num_actions == perception::kNumActions)
+    for (int i = 0; i < perception::kNumActions; ++i) {
+      const perception::Velocity v = perception::actionVelocity(i);
+      a.mirror_actions.push_back(perception::actionIndex(v.v_mps, -v.w_radps));
+    }
+  return a;
+}
+
 void TrainConfig::validate() const {
   if (algorithm != "dqn" && algorithm != "ppo") bad("algorithm", "'" + algorithm + "' is neither dqn nor ppo");
   const bool actor_critic = networkConfig().kind == rl::NetworkKind::ActorCritic;
@@ -224,6 +235,8 @@ void TrainConfig::validate() const {
   if (a.margin_weight_final && !(*a.margin_weight_final >= 0 && std::isfinite(*a.margin_weight_final)))
     bad("agent.margin_weight_final", "must be finite and >= 0");
   if (a.margin_decay_updates < 0) bad("agent.margin_decay_updates", "must be >= 0 (0: constant margin_weight)");
+  if (!(a.mirror >= 0 && a.mirror <= 1)) bad("agent.mirror", "must be in [0, 1]");
+  if (a.mirror > 0 && a.stored_state) bad("agent.mirror", "cannot be used with agent.stored_state");
   const auto& t = train;
   if (t.total_env_steps < 1) bad("train.total_env_steps", "must be >= 1");
   if (t.num_envs < 1) bad("train.num_envs", "must be >= 1");
@@ -294,7 +307,7 @@ void TrainConfig::validate() const {
       ppoAgent().validate();
     } else {
       agent.network.validate();
-      agent.validate();
+      dqnAgent().validate();
     }
     env.validate();
   } catch (const std::exception& e) {

@@ -47,6 +47,7 @@ struct AgentKeys {
     f("margin_decay_updates", a.margin_decay_updates);
     f("td_weight", a.td_weight);
     f("velocity_shuffle", a.velocity_shuffle);
+    f("mirror", a.mirror);
   }
 };
 

@@ -65,7 +65,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
   } else if (config_.isPpo()) {
     ppo_ = std::make_unique<rl::PpoAgent>(config_.ppoAgent());
   } else {
-    agent_ = std::make_unique<rl::DqnAgent>(config_.agent);
+    agent_ = std::make_unique<rl::DqnAgent>(config_.dqnAgent());
     if (config_.shield.enabled) shield_.emplace(config_.shield, config_.env.costmap, config_.env.robot.body.radius_m);
   }
   {

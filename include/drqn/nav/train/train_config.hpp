@@ -123,6 +123,9 @@ struct TrainConfig {
   const rl::NetworkConfig& networkConfig() const { return isPpo() ? ppo.agent.network : agent.network; }
   /// The PpoAgent's configuration: ppo.agent with horizon = rollout_steps · num_envs and the seed.
   rl::PpoConfig ppoAgent() const;
+  /// The DqnAgent's configuration: agent with, when agent.mirror > 0, the robot's mirror table
+  /// (action (v, ω) ↔ (v, −ω)) as mirror_actions.
+  rl::DqnConfig dqnAgent() const;
   /// Throws Error naming the first bad key or value.
   void validate() const;
   /// Whether training episodes are drawn from the other families at curriculum level `level`
