@@ -60,8 +60,7 @@ Comm::~Comm() {
 }
 
 std::string Comm::name() const {
-  return distributed() ? "rank " + std::to_string(rank_) + " of " + std::to_string(size_)
-                       : std::string();
+  return distributed() ? "rank " + std::to_string(rank_) + " of " + std::to_string(size_) : std::string();
 }
 
 #ifdef DRQN_HAVE_MPI
@@ -73,31 +72,28 @@ void check(int code, const char* what) {
 #endif
 
 Abandoned::Abandoned(int source_rank, double waited)
-    : std::runtime_error("a message from rank " + std::to_string(source_rank) +
-                         " was given up after " + std::to_string(waited) + " s"),
+    : std::runtime_error("a message from rank " + std::to_string(source_rank) + " was given up after " +
+                         std::to_string(waited) + " s"),
       source(source_rank),
       waited_s(waited) {}
 
 // Receives the message a probe found, without blocking in MPI, so that the abandon test can
 // end a receive whose sender died mid-message (its request never completes).
-void Comm::receiveProbed(const void* status_ptr, Tag tag, std::vector<std::uint8_t>& bytes,
-                         int* from) {
+void Comm::receiveProbed(const void* status_ptr, Tag tag, std::vector<std::uint8_t>& bytes, int* from) {
 #ifdef DRQN_HAVE_MPI
   const MPI_Status& status = *static_cast<const MPI_Status*>(status_ptr);
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
   bytes.resize(static_cast<std::size_t>(count));
   MPI_Request request = MPI_REQUEST_NULL;
-  check(MPI_Irecv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, tag, MPI_COMM_WORLD, &request),
-        "MPI_Irecv");
+  check(MPI_Irecv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, tag, MPI_COMM_WORLD, &request), "MPI_Irecv");
   const auto start = std::chrono::steady_clock::now();
   for (long spins = 0;; ++spins) {
     int flag = 0;
     check(MPI_Test(&request, &flag, MPI_STATUS_IGNORE), "MPI_Test");
     if (flag) break;
     if (spins < 1000) continue;
-    const double waited =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (abandon_ && abandon_(waited)) {
       // The request stays with MPI (freeing it lets MPI finish or drop it); so does its buffer.
       MPI_Request_free(&request);
@@ -116,9 +112,7 @@ void Comm::receiveProbed(const void* status_ptr, Tag tag, std::vector<std::uint8
 void Comm::send(int dest, Tag tag, const std::vector<std::uint8_t>& bytes) {
 #ifdef DRQN_HAVE_MPI
   if (initialized_) {
-    check(
-        MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD),
-        "MPI_Send");
+    check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
     return;
   }
 #endif
@@ -131,8 +125,8 @@ void Comm::isend(int dest, Tag tag, std::vector<std::uint8_t> bytes) {
   if (initialized_) {
     auto* p = new Pending{std::move(bytes), dest};
     pending_.push_back(p);
-    check(MPI_Isend(p->bytes.data(), static_cast<int>(p->bytes.size()), MPI_BYTE, dest, tag,
-                    MPI_COMM_WORLD, &p->request),
+    check(MPI_Isend(p->bytes.data(), static_cast<int>(p->bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD,
+                    &p->request),
           "MPI_Isend");
     return;
   }
@@ -167,8 +161,7 @@ bool Comm::wait(double timeout_s) {
   for (;;) {
     idle(-1);
     if (pending_.empty()) return true;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout_s)
-      return false;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout_s) return false;
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
 }
@@ -178,8 +171,7 @@ bool Comm::poll(Tag tag, std::vector<std::uint8_t>& bytes, int* from, int source
   if (initialized_) {
     int flag = 0;
     MPI_Status status;
-    check(MPI_Iprobe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &flag, &status),
-          "MPI_Iprobe");
+    check(MPI_Iprobe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &flag, &status), "MPI_Iprobe");
     if (!flag) return false;
     receiveProbed(&status, tag, bytes, from);
     return true;
@@ -193,8 +185,7 @@ void Comm::receive(Tag tag, std::vector<std::uint8_t>& bytes, int* from, int sou
 #ifdef DRQN_HAVE_MPI
   if (initialized_) {
     MPI_Status status;
-    check(MPI_Probe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &status),
-          "MPI_Probe");
+    check(MPI_Probe(source < 0 ? MPI_ANY_SOURCE : source, tag, MPI_COMM_WORLD, &status), "MPI_Probe");
     receiveProbed(&status, tag, bytes, from);
     return;
   }

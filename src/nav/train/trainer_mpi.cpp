@@ -20,9 +20,7 @@ using distributed::Writer;
 
 namespace {
 
-std::string actorKey(int rank, int slot) {
-  return std::to_string(rank) + "." + std::to_string(slot);
-}
+std::string actorKey(int rank, int slot) { return std::to_string(rank) + "." + std::to_string(slot); }
 
 // kEpisode: slot, episode index, level, flags, return, then the frames and steps.
 std::vector<std::uint8_t> packEpisode(const FinishedEpisode& d) {
@@ -62,10 +60,10 @@ FinishedEpisode unpackEpisode(const std::vector<std::uint8_t>& bytes, int rank, 
   d.teachers.assign(teachers.begin(), teachers.end());
   d.rewards = r.getArray<float>();
   const std::size_t n = d.actions.size();
-  if (!r.atEnd() || n == 0 || d.rewards.size() != n || d.maps.size() != (n + 1) * hw ||
-      d.states.size() != 4 * (n + 1) || (d.labelled() && d.teachers.size() != n)) {
-    throw Error("an episode from actor rank " + std::to_string(rank) + ": damaged (" +
-                std::to_string(n) + " steps, " + std::to_string(d.maps.size()) + " map bytes)");
+  if (!r.atEnd() || n == 0 || d.rewards.size() != n || d.maps.size() != (n + 1) * hw || d.states.size() != 4 * (n + 1) ||
+      (d.labelled() && d.teachers.size() != n)) {
+    throw Error("an episode from actor rank " + std::to_string(rank) + ": damaged (" + std::to_string(n) + " steps, " +
+                std::to_string(d.maps.size()) + " map bytes)");
   }
   return d;
 }
@@ -87,8 +85,7 @@ std::vector<std::uint8_t> Trainer::weightsMessage(int actor) const {
     }
   }
   w.putArray(starts.data(), starts.size());
-  for (const auto* p : network().parameters())
-    w.putArray(p->value.data(), static_cast<std::size_t>(p->value.size()));
+  for (const auto* p : network().parameters()) w.putArray(p->value.data(), static_cast<std::size_t>(p->value.size()));
   return std::move(w.bytes);
 }
 
@@ -100,14 +97,12 @@ void Trainer::applyWeights(const std::vector<std::uint8_t>& bytes, bool start) {
   const auto starts = r.getArray<std::uint64_t>();
   for (auto* p : acting_->parameters()) {
     const auto v = r.getArray<float>();
-    if (v.size() != static_cast<std::size_t>(p->value.size()))
-      throw Error("weights message: " + p->name + " has another size");
+    if (v.size() != static_cast<std::size_t>(p->value.size())) throw Error("weights message: " + p->name + " has another size");
     std::copy(v.begin(), v.end(), p->value.data());
   }
   if (level != curriculum_->level()) curriculum_->restore(level, {});
   if (!start) return;
-  if (starts.size() != slots_.size())
-    throw Error("start message: episode indices for another train.num_envs");
+  if (starts.size() != slots_.size()) throw Error("start message: episode indices for another train.num_envs");
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     slots_[i]->episode = starts[i];
     startEpisode(*slots_[i], level);
@@ -131,10 +126,8 @@ void Trainer::runActor(const std::atomic<bool>&) {
     if (fresh) applyWeights(msg, false);
     const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), n);
     rl::setThreads(threads);
-    rl::parallelWorkers(static_cast<int>(workers),
-                        [&](int w) { stepSlots(static_cast<std::size_t>(w), n, workers); });
-    env_steps_ += static_cast<std::int64_t>(
-        n);  // the learner's count at the last weights, plus this actor's steps
+    rl::parallelWorkers(static_cast<int>(workers), [&](int w) { stepSlots(static_cast<std::size_t>(w), n, workers); });
+    env_steps_ += static_cast<std::int64_t>(n);  // the learner's count at the last weights, plus this actor's steps
     for (auto& s : slots_) {
       if (!s->finished) continue;
       c.send(0, distributed::kEpisode, packEpisode(s->done));
@@ -151,8 +144,7 @@ void Trainer::runActor(const std::atomic<bool>&) {
   c.send(0, distributed::kDone, {});
 }
 
-void Trainer::runLearner(const std::atomic<bool>& stop,
-                         const std::function<void(const Progress&)>& report,
+void Trainer::runLearner(const std::atomic<bool>& stop, const std::function<void(const Progress&)>& report,
                          double report_every_s) {
   Comm& c = *comm_;
   start_wall_ = nowSeconds();
@@ -166,8 +158,7 @@ void Trainer::runLearner(const std::atomic<bool>& stop,
 
   auto lost = [&](const std::string& what) {
     writeCheckpoint();
-    throw Error(what + "; a checkpoint was written to " + out_dir_ +
-                " (--resume continues, with any number of ranks)");
+    throw Error(what + "; a checkpoint was written to " + out_dir_ + " (--resume continues, with any number of ranks)");
   };
   auto silentRank = [&]() {
     const double now = nowSeconds();
@@ -177,8 +168,7 @@ void Trainer::runLearner(const std::atomic<bool>& stop,
   };
   auto heartbeats = [&]() {
     int from = 0;
-    while (c.poll(distributed::kHeartbeat, msg, &from))
-      last_seen[static_cast<std::size_t>(from)] = nowSeconds();
+    while (c.poll(distributed::kHeartbeat, msg, &from)) last_seen[static_cast<std::size_t>(from)] = nowSeconds();
   };
   auto ingest = [&](const std::vector<std::uint8_t>& bytes, int from) {
     FinishedEpisode d = unpackEpisode(bytes, from, hw);
@@ -187,9 +177,8 @@ void Trainer::runLearner(const std::atomic<bool>& stop,
     if (env_steps_ >= config_.train.learning_starts && agent_->canUpdate()) {
       // A learner slower than its actors does not run up a debt it could never pay (nor leave
       // one that a resumed run would pay in one go).
-      update_debt_ =
-          std::min(update_debt_ + static_cast<double>(steps) * config_.train.updates_per_step,
-                   static_cast<double>(config_.train.sync_every));
+      update_debt_ = std::min(update_debt_ + static_cast<double>(steps) * config_.train.updates_per_step,
+                              static_cast<double>(config_.train.sync_every));
     }
     std::uint64_t& next = actor_episodes_[actorKey(from, d.slot)];
     next = std::max(next, d.episode + 1);
@@ -217,12 +206,10 @@ void Trainer::runLearner(const std::atomic<bool>& stop,
   std::int64_t last_sync = updates();
   try {
     while (env_steps_ < config_.train.total_env_steps && !stop.load()) {
-      if (config_.train.max_wall_s > 0 && nowSeconds() - start_wall_ > config_.train.max_wall_s)
-        break;
+      if (config_.train.max_wall_s > 0 && nowSeconds() - start_wall_ > config_.train.max_wall_s) break;
       bool worked = false;
       int from = 0;
-      for (int k = 0; k < 64 && env_steps_ < config_.train.total_env_steps &&
-                      c.poll(distributed::kEpisode, msg, &from);
+      for (int k = 0; k < 64 && env_steps_ < config_.train.total_env_steps && c.poll(distributed::kEpisode, msg, &from);
            ++k) {
         last_seen[static_cast<std::size_t>(from)] = nowSeconds();
         ingest(msg, from);
@@ -253,10 +240,8 @@ void Trainer::runLearner(const std::atomic<bool>& stop,
       }
       if (const int r = silentRank()) {
         char what[160];
-        std::snprintf(
-            what, sizeof what,
-            "actor rank %d sent nothing for %g s (train.actor_timeout_s): it died or hangs", r,
-            timeout);
+        std::snprintf(what, sizeof what,
+                      "actor rank %d sent nothing for %g s (train.actor_timeout_s): it died or hangs", r, timeout);
         lost(what);
       }
       const double now = nowSeconds();
@@ -297,13 +282,11 @@ void Trainer::runLearner(const std::atomic<bool>& stop,
     const auto missing = std::find(done.begin(), done.end(), false);
     if (missing == done.end()) break;
     if (nowSeconds() - since > timeout) {
-      lost("actor rank " + std::to_string(missing - done.begin()) +
-           " did not stop within train.actor_timeout_s");
+      lost("actor rank " + std::to_string(missing - done.begin()) + " did not stop within train.actor_timeout_s");
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
-  if (!c.wait(timeout))
-    lost("an actor did not take the learner's last messages within train.actor_timeout_s");
+  if (!c.wait(timeout)) lost("an actor did not take the learner's last messages within train.actor_timeout_s");
   finishRun(steps_at_start, report);
 }
 
