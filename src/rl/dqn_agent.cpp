@@ -58,16 +58,33 @@ void DqnConfig::validate() const {
         throw ConfigError("DqnConfig: mirror_actions is not an involution at action " + std::to_string(a));
     }
   }
+  if (learning_rate_final && !(*learning_rate_final > 0 && std::isfinite(*learning_rate_final)))
+    throw ConfigError("DqnConfig: learning_rate_final must be finite and > 0, got " +
+                      std::to_string(*learning_rate_final));
+  if (learning_rate_decay_updates < 0)
+    throw ConfigError("DqnConfig: learning_rate_decay_updates must be >= 0, got " +
+                      std::to_string(learning_rate_decay_updates));
   if (margin_decay_updates < 0)
     throw ConfigError("DqnConfig: margin_decay_updates must be >= 0, got " + std::to_string(margin_decay_updates));
 }
 
+namespace {
+// start → end linearly over `span` updates, then end (span <= 0: start).
+double linearSchedule(double start, double end, std::int64_t span, std::int64_t updates) {
+  if (span <= 0 || end == start) return start;
+  const double f =
+      std::min(1.0, static_cast<double>(std::max<std::int64_t>(updates, 0)) / static_cast<double>(span));
+  return f >= 1.0 ? end : start + (end - start) * f;
+}
+}  // namespace
+
 double DqnConfig::marginWeight(std::int64_t updates) const {
-  const double end = margin_weight_final.value_or(margin_weight);
-  if (margin_decay_updates <= 0 || end == margin_weight) return margin_weight;
-  const double f = std::min(1.0, static_cast<double>(std::max<std::int64_t>(updates, 0)) /
-                                     static_cast<double>(margin_decay_updates));
-  return f >= 1.0 ? end : margin_weight + (end - margin_weight) * f;
+  return linearSchedule(margin_weight, margin_weight_final.value_or(margin_weight), margin_decay_updates, updates);
+}
+
+double DqnConfig::learningRate(std::int64_t updates) const {
+  return linearSchedule(optimizer.learning_rate, learning_rate_final.value_or(optimizer.learning_rate),
+                        learning_rate_decay_updates, updates);
 }
 
 template <typename S>
@@ -330,6 +347,7 @@ UpdateStats DqnAgent::update() {
   online_.backward(ws_cur_, dq_);
   const auto params = online_.parameters();
   st.grad_norm = config_.grad_clip > 0 ? clipGradNorm(params, config_.grad_clip) : gradNorm(params);
+  if (config_.learning_rate_decay_updates > 0) opt_.setLearningRate(config_.learningRate(updates_));
   opt_.step(params);
   ++updates_;
   sel_.invalidate();  // cached per-frame LSTM states were computed with the old weights

@@ -13,6 +13,12 @@ Optimizer::Optimizer(const OptimizerConfig& config) : config_(config) {
   if (!(config.epsilon > 0)) throw ConfigError("Optimizer: epsilon must be > 0");
 }
 
+void Optimizer::setLearningRate(double learning_rate) {
+  if (!(learning_rate > 0 && std::isfinite(learning_rate)))
+    throw ConfigError("Optimizer: learning_rate must be finite and > 0, got " + std::to_string(learning_rate));
+  config_.learning_rate = learning_rate;
+}
+
 void Optimizer::step(const std::vector<Parameter<float>*>& params) {
   if (m_.empty()) {
     for (const auto* p : params) {

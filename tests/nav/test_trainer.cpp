@@ -56,6 +56,10 @@ TEST(TrainConfig, BadValuesNameTheKey) {
   EXPECT_NE(message("{agent: {learning_rte: 0.1}}").find("agent.learning_rte"), std::string::npos);
   EXPECT_NE(message("{agent: {learning_rate: -0.1}}").find("agent.learning_rate"), std::string::npos);
   EXPECT_NE(message("{agent: {batch_size: 0}}").find("agent.batch_size"), std::string::npos);
+  EXPECT_NE(message("{agent: {learning_rate_final: 0}}").find("agent.learning_rate_final"), std::string::npos);
+  EXPECT_NE(message("{agent: {learning_rate_decay_updates: -5}}").find("agent.learning_rate_decay_updates"),
+            std::string::npos);
+  EXPECT_EQ(message("{agent: {learning_rate_final: 5.0e-5, learning_rate_decay_updates: 50000}}"), "no error");
   EXPECT_NE(message("{agent: {batch_size: 64, replay_capacity: 10}}").find("agent.replay_capacity"),
             std::string::npos);
   EXPECT_NE(message("{agent: {gamma: fast}}").find("agent.gamma"), std::string::npos);

@@ -630,6 +630,60 @@ TEST(DqnAgent, MirrorConfigurationErrors) {
   EXPECT_NO_THROW(bad.validate());
 }
 
+TEST(DqnAgent, LearningRateScheduleByHand) {
+  DqnConfig c = memoryConfig(true, 3);
+  c.optimizer.learning_rate = 1e-3;
+  EXPECT_DOUBLE_EQ(c.learningRate(500), 1e-3);  // no schedule
+  c.learning_rate_final = 2e-4;
+  c.learning_rate_decay_updates = 100;
+  EXPECT_DOUBLE_EQ(c.learningRate(0), 1e-3);
+  EXPECT_DOUBLE_EQ(c.learningRate(25), 8e-4);
+  EXPECT_DOUBLE_EQ(c.learningRate(100), 2e-4);
+  EXPECT_DOUBLE_EQ(c.learningRate(1000), 2e-4);
+  DqnConfig bad = c;
+  bad.learning_rate_final = 0.0;
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad = c;
+  bad.learning_rate_decay_updates = -1;
+  EXPECT_THROW(bad.validate(), ConfigError);
+  Optimizer opt;
+  EXPECT_THROW(opt.setLearningRate(0.0), ConfigError);
+  EXPECT_THROW(opt.setLearningRate(std::nan("")), ConfigError);
+}
+
+TEST(DqnAgent, LearningRateScheduleSetsEachUpdatesRate) {
+  // The first update runs at learning_rate, those after the decay at learning_rate_final: the
+  // scheduled agent follows the constant-rate agent of each rate, and checkpoints resume it.
+  DqnConfig c = memoryConfig(true, 4);
+  c.optimizer.learning_rate = 1e-3;
+  DqnConfig sched = c;
+  sched.learning_rate_final = 1e-4;
+  sched.learning_rate_decay_updates = 1;
+  DqnAgent scheduled(sched), fast(c);
+  feedMemory(scheduled, 20, 2, false);
+  feedMemory(fast, 20, 2, false);
+  EXPECT_EQ(scheduled.update().loss, fast.update().loss);
+  expectSameParameters(scheduled, fast);
+  const std::string path = tempPath("ckpt_lr.drqn");
+  scheduled.saveCheckpoint(path);
+  DqnAgent resumed(sched);
+  resumed.loadCheckpoint(path);
+  std::remove(path.c_str());
+  std::vector<Matrix<float>> before;
+  for (const auto* p : fast.online().parameters()) before.push_back(p->value);
+  scheduled.update();
+  fast.update();
+  resumed.update();
+  expectSameParameters(scheduled, resumed);
+  // Same weights, batch and moments: Adam's second step at a tenth of the rate is a tenth as long.
+  auto ps = scheduled.online().parameters(), pf = fast.online().parameters();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Matrix<float> ds = ps[i]->value - before[i], df = pf[i]->value - before[i];
+    EXPECT_GT(df.cwiseAbs().maxCoeff(), 0.0f) << ps[i]->name;
+    EXPECT_LE((ds - 0.1f * df).cwiseAbs().maxCoeff(), 1e-6f * (1.0f + df.cwiseAbs().maxCoeff())) << ps[i]->name;
+  }
+}
+
 TEST(DqnAgent, CheckpointWithTeacherLabelsResumesExactly) {
   DqnConfig c = memoryConfig(true, 10);
   c.batch_size = 16;

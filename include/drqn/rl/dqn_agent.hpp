@@ -49,6 +49,10 @@ struct DqnConfig {
   double margin_weight = 0.0;
   std::optional<double> margin_weight_final;  ///< unset: margin_weight
   std::int64_t margin_decay_updates = 0;
+  /// The optimizer's learning rate goes linearly from optimizer.learning_rate to
+  /// learning_rate_final over learning_rate_decay_updates updates, then stays there (0: constant).
+  std::optional<double> learning_rate_final;  ///< unset: optimizer.learning_rate
+  std::int64_t learning_rate_decay_updates = 0;
   /// Weight of the n-step TD loss. 0: the update is the large-margin loss alone, on the labelled
   /// samples (behaviour cloning of the teacher, DAgger when the student drives), and the windows
   /// at the bootstrap frames are not run; it then needs margin_weight > 0.
@@ -75,6 +79,8 @@ struct DqnConfig {
   void validate() const;
   /// Weight of the large-margin loss in the update that follows `updates` updates.
   double marginWeight(std::int64_t updates) const;
+  /// Learning rate of the update that follows `updates` updates.
+  double learningRate(std::int64_t updates) const;
 };
 
 /// Diagnostics of one update.

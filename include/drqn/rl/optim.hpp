@@ -33,6 +33,8 @@ class Optimizer {
   /// same (names and shapes) at every call; the first call sizes the state.
   void step(const std::vector<Parameter<float>*>& params);
   std::int64_t steps() const { return t_; }
+  /// Sets the learning rate of the steps that follow (a schedule); throws ConfigError unless > 0.
+  void setLearningRate(double learning_rate);
 
   /// State for checkpoints: tensors named "<kind>.<slot>.<parameter name>".
   struct NamedTensor {

@@ -217,6 +217,10 @@ void TrainConfig::validate() const {
   }
   const auto& a = agent;
   if (!(a.optimizer.learning_rate > 0)) bad("agent.learning_rate", "must be > 0");
+  if (a.learning_rate_final && !(*a.learning_rate_final > 0 && std::isfinite(*a.learning_rate_final)))
+    bad("agent.learning_rate_final", "must be finite and > 0");
+  if (a.learning_rate_decay_updates < 0)
+    bad("agent.learning_rate_decay_updates", "must be >= 0 (0: constant agent.learning_rate)");
   if (!(a.gamma >= 0 && a.gamma < 1)) bad("agent.gamma", "must be in [0, 1)");
   if (a.batch_size < 1) bad("agent.batch_size", "must be >= 1");
   if (a.replay_capacity < static_cast<std::size_t>(a.batch_size)) {

@@ -26,6 +26,8 @@ struct AgentKeys {
   static void visit(Config& a, F& f) {
     f.choice("optimizer", a.optimizer.kind, {{"adam", rl::OptimizerKind::Adam}, {"rmsprop", rl::OptimizerKind::RmsProp}});
     f("learning_rate", a.optimizer.learning_rate);
+    f("learning_rate_final", a.learning_rate_final);
+    f("learning_rate_decay_updates", a.learning_rate_decay_updates);
     f("gamma", a.gamma);
     f("batch_size", a.batch_size);
     f("replay_capacity", a.replay_capacity);
