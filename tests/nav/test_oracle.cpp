@@ -278,6 +278,7 @@ TEST(Oracle, AgreementBesideThePolicyCountsEveryStep) {
     EXPECT_EQ(total(r.agreement.steps), r.steps);
     EXPECT_EQ(r.agreement.agreed, r.agreement.steps);
     EXPECT_EQ(r.agreement.near, r.agreement.steps);
+    EXPECT_EQ(total(r.agreement.unclear), 0);  // its own choices keep its clearance
   }
   OracleAgreement greedy;
   long long steps = 0;
@@ -290,9 +291,12 @@ TEST(Oracle, AgreementBesideThePolicyCountsEveryStep) {
   EXPECT_GT(total(greedy.agreed), 0);
   EXPECT_GE(total(greedy.near), total(greedy.agreed));
   EXPECT_LE(total(greedy.near), steps);
+  EXPECT_GT(total(greedy.unclear), 0);  // it drives into the desks
+  EXPECT_LT(total(greedy.unclear), steps);
   const std::string text = oracleAgreementText("office", greedy);
   EXPECT_EQ(text.rfind("office: ", 0), 0u) << text;
   EXPECT_NE(text.find("clearance under 0.15 m"), std::string::npos) << text;
+  EXPECT_NE(text.find("; actions not clear "), std::string::npos) << text;
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ bool OracleAgreement::nearlyEqual(int a, int b) {
 }
 
 void OracleAgreement::add(const OracleAgreement& other) {
-  for (int b = 0; b < kBins; ++b) steps[b] += other.steps[b], agreed[b] += other.agreed[b], near[b] += other.near[b];
+  for (int b = 0; b < kBins; ++b)
+    steps[b] += other.steps[b], agreed[b] += other.agreed[b], near[b] += other.near[b], unclear[b] += other.unclear[b];
 }
 
 std::string oracleAgreementText(const std::string& scenario, const OracleAgreement& g) {
@@ -55,11 +56,17 @@ std::string oracleAgreementText(const std::string& scenario, const OracleAgreeme
                   100.0 * static_cast<double>(j) / d, static_cast<long long>(n));
     return std::string(buf);
   };
-  std::int64_t n = 0, k = 0, j = 0;
-  for (int b = 0; b < OracleAgreement::kBins; ++b) n += g.steps[b], k += g.agreed[b], j += g.near[b];
+  auto unclear = [](std::int64_t u, std::int64_t n) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.1f %%", n == 0 ? 0.0 : 100.0 * static_cast<double>(u) / static_cast<double>(n));
+    return std::string(buf);
+  };
+  std::int64_t n = 0, k = 0, j = 0, u = 0;
+  for (int b = 0; b < OracleAgreement::kBins; ++b) n += g.steps[b], k += g.agreed[b], j += g.near[b], u += g.unclear[b];
   return scenario + ": " + share(k, j, n) + " steps; clearance under 0.15 m " +
          share(g.agreed[0], g.near[0], g.steps[0]) + ", 0.15-0.3 m " + share(g.agreed[1], g.near[1], g.steps[1]) +
-         ", 0.3 m and over " + share(g.agreed[2], g.near[2], g.steps[2]);
+         ", 0.3 m and over " + share(g.agreed[2], g.near[2], g.steps[2]) + "; actions not clear " + unclear(u, n) +
+         " (under 0.15 m " + unclear(g.unclear[0], g.steps[0]) + ")";
 }
 
 Metrics summarize(const std::string& scenario, const std::vector<EpisodeResult>& episodes) {
@@ -119,6 +126,7 @@ EpisodeResult runOne(sim::Env& env, Policy& policy, std::uint64_t seed, Percepti
       const int o = oracle_beside->act(obs);
       r.agreement.agreed[static_cast<std::size_t>(bin)] += o == a;
       r.agreement.near[static_cast<std::size_t>(bin)] += OracleAgreement::nearlyEqual(o, a);
+      r.agreement.unclear[static_cast<std::size_t>(bin)] += !oracle_beside->isClear(a);
     }
     sim::StepResult s = env.step(a);
     r.actions.push_back(a);

@@ -334,6 +334,13 @@ double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::P
   return lowest;
 }
 
+bool OraclePolicy::isClear(int action) const {
+  if (!env_) throw Error("oracle: no environment attached");
+  const core::Pose2D pose = env_->pose();
+  const double need = std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
+  return pathClearance(pose, action, nullptr) >= need;
+}
+
 int OraclePolicy::act(const perception::Observation& observation) {
   if (!env_) throw Error("oracle: no environment attached");
   if (field_.empty()) reset();

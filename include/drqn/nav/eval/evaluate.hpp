@@ -29,6 +29,9 @@ struct OracleAgreement {
   /// the ones whose action had the oracle's speed and a turn rate at most one step from its
   /// (the agreed ones included)
   std::array<std::int64_t, kBins> near{};
+  /// the ones whose action, held for oracle.horizon, would have come closer to a true obstacle
+  /// than the oracle lets its own choices come (OraclePolicy::isClear false)
+  std::array<std::int64_t, kBins> unclear{};
   /// Whether two actions have the same speed and turn rates at most one table step apart.
   static bool nearlyEqual(int a, int b);
   /// The bin of a clearance (m).

@@ -98,6 +98,10 @@ class OraclePolicy : public Policy {
   /// Cost-to-go from (x, y) (world frame, m), bilinear between cell centres; +inf off the grid
   /// or on a blocked cell. Valid after reset().
   double costToGo(double x_m, double y_m) const;
+  /// Whether `action`, held for horizon_s from the attached environment's pose, keeps the
+  /// clearance the oracle's own choices keep (margin_m, or what the robot has now when that is
+  /// less) from every true obstacle. Valid after reset().
+  bool isClear(int action) const;
   /// Clearance of the robot's boundary at (x, y) (nearest cell), m; negative: a collision.
   double clearanceAt(double x_m, double y_m) const;
 
