@@ -89,11 +89,15 @@ double DqnConfig::learningRate(std::int64_t updates) const {
 
 template <typename S>
 S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq, int* labelled,
-                  int* agreed) {
+                  int* agreed, const Matrix<S>* margins) {
   const Eigen::Index A = q.rows(), B = q.cols();
   if (static_cast<Eigen::Index>(teacher.size()) != B)
     throw ShapeError("largeMarginLoss: " + std::to_string(teacher.size()) + " labels for " + std::to_string(B) +
                      " columns");
+  if (margins && (margins->rows() != A || margins->cols() != B))
+    throw ShapeError("largeMarginLoss: margins are " + std::to_string(margins->rows()) + "x" +
+                     std::to_string(margins->cols()) + ", the Q-values " + std::to_string(A) + "x" + std::to_string(B));
+  auto l = [&](Eigen::Index a, Eigen::Index b) { return margins ? (*margins)(a, b) : margin; };
   dq.setZero(A, B);
   if (labelled) *labelled = 0;
   if (agreed) *agreed = 0;
@@ -106,9 +110,9 @@ S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin,
     if (e < -1 || e >= A)
       throw Error("largeMarginLoss: teacher action " + std::to_string(e) + " outside [-1, " + std::to_string(A) + ")");
     Eigen::Index best = 0, greedy = 0;
-    S best_v = q(0, b) + (e == 0 ? S(0) : margin);
+    S best_v = q(0, b) + (e == 0 ? S(0) : l(0, b));
     for (Eigen::Index a = 1; a < A; ++a) {
-      const S v = q(a, b) + (a == e ? S(0) : margin);
+      const S v = q(a, b) + (a == e ? S(0) : l(a, b));
       if (v > best_v) {
         best_v = v;
         best = a;
@@ -126,9 +130,10 @@ S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin,
   return sum * inv;
 }
 
-template float largeMarginLoss<float>(const Matrix<float>&, const std::vector<int>&, float, Matrix<float>&, int*, int*);
+template float largeMarginLoss<float>(const Matrix<float>&, const std::vector<int>&, float, Matrix<float>&, int*, int*,
+                                      const Matrix<float>*);
 template double largeMarginLoss<double>(const Matrix<double>&, const std::vector<int>&, double, Matrix<double>&, int*,
-                                         int*);
+                                         int*, const Matrix<double>*);
 
 namespace {
 ReplayConfig replayConfigOf(const DqnConfig& c) {
@@ -141,6 +146,7 @@ ReplayConfig replayConfigOf(const DqnConfig& c) {
   r.history = c.network.historyFrames();
   r.burn_in = c.burn_in;
   r.lstm_hidden = c.stored_state ? c.network.lstm_hidden : 0;
+  r.teacher_margins = c.teacher_margins ? c.network.num_actions : 0;
   r.seed = c.seed ^ 0x5EEDF00DULL;
   return r;
 }
@@ -176,7 +182,8 @@ int DqnAgent::act(bool explore) {
   return sel_.greedy(online_);
 }
 
-void DqnAgent::observe(int action, float reward, bool terminal, const Frame& next, int teacher) {
+void DqnAgent::observe(int action, float reward, bool terminal, const Frame& next, int teacher,
+                       const std::uint8_t* margins) {
   if (action < 0 || action >= config_.network.num_actions)
     throw Error("DqnAgent::observe: action " + std::to_string(action) + " out of range [0, " +
                 std::to_string(config_.network.num_actions) + ")");
@@ -186,7 +193,8 @@ void DqnAgent::observe(int action, float reward, bool terminal, const Frame& nex
   if (!std::isfinite(reward)) throw Error("DqnAgent::observe: reward is not finite");
   sel_.push(next, online_);
   replay_.append(action, reward, terminal, next, config_.stored_state ? sel_.stateH().data() : nullptr,
-                 config_.stored_state ? sel_.stateC().data() : nullptr, teacher);
+                 config_.stored_state ? sel_.stateC().data() : nullptr, teacher,
+                 config_.teacher_margins ? margins : nullptr);
 }
 
 bool DqnAgent::canUpdate() const { return replay_.size() >= static_cast<std::size_t>(config_.batch_size); }
@@ -336,8 +344,22 @@ UpdateStats DqnAgent::update() {
               ? config_.mirror_actions[static_cast<std::size_t>(e)]
               : e;
     }
+    if (config_.teacher_margins) {
+      // the margins at each sample's frame, mirrored with it (mirror_actions is an involution)
+      const int A = config_.network.num_actions;
+      margins_.resize(A, B);
+      float level[256];  // byte → margin, 255 exactly `margin`
+      for (int k = 0; k < 256; ++k) level[k] = static_cast<float>(config_.margin * k / 255.0);
+      level[255] = static_cast<float>(config_.margin);
+      for (int b = 0; b < B; ++b) {
+        const std::uint8_t* m = replay_.teacherMargins(batch_[static_cast<std::size_t>(b)].index);
+        const bool flip = !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)];
+        for (int a = 0; a < A; ++a)
+          margins_(a, b) = level[m[flip ? config_.mirror_actions[static_cast<std::size_t>(a)] : a]];
+      }
+    }
     st.margin_loss = largeMarginLoss<float>(ws_cur_.out, teacher_, static_cast<float>(config_.margin), dq_margin_,
-                                            &st.labelled, &st.agreed);
+                                            &st.labelled, &st.agreed, config_.teacher_margins ? &margins_ : nullptr);
     if (st.labelled > 0) {
       st.loss += margin_weight * st.margin_loss;
       dq_ += static_cast<float>(margin_weight) * dq_margin_;

@@ -10,7 +10,8 @@ namespace drqn::rl {
 SequenceReplay::SequenceReplay(const ReplayConfig& config) : config_(config), rng_(config.seed) {
   if (config.capacity < 2) throw ConfigError("ReplayConfig: capacity must be >= 2");
   if (config.history < 1) throw ConfigError("ReplayConfig: history must be >= 1");
-  if (config.burn_in < 0 || config.lstm_hidden < 0) throw ConfigError("ReplayConfig: negative burn_in or lstm_hidden");
+  if (config.burn_in < 0 || config.lstm_hidden < 0 || config.teacher_margins < 0)
+    throw ConfigError("ReplayConfig: negative burn_in, lstm_hidden or teacher_margins");
   if (config.map_height < 1 || config.map_width < 1 || config.state_dim < 0) throw ConfigError("ReplayConfig: bad sizes");
   hw_ = static_cast<std::size_t>(config.map_height) * config.map_width;
   const std::size_t n = config.capacity;
@@ -19,6 +20,7 @@ SequenceReplay::SequenceReplay(const ReplayConfig& config) : config_(config), rn
   rnn_.assign(n * 2 * static_cast<std::size_t>(config.lstm_hidden), 0.0f);
   actions_.assign(n, 0);
   teachers_.assign(n, -1);
+  margins_.assign(n * static_cast<std::size_t>(config.teacher_margins), 255);
   rewards_.assign(n, 0.0f);
   flags_.assign(n, 0);
   starts_.assign(n, 0);
@@ -26,7 +28,7 @@ SequenceReplay::SequenceReplay(const ReplayConfig& config) : config_(config), rn
 
 std::size_t SequenceReplay::memoryBytes() const {
   return maps_.size() + sizeof(float) * (states_.size() + rnn_.size() + rewards_.size()) +
-         sizeof(std::int32_t) * actions_.size() + teachers_.size() + flags_.size() + sizeof(std::uint64_t) * starts_.size();
+         sizeof(std::int32_t) * actions_.size() + teachers_.size() + margins_.size() + flags_.size() + sizeof(std::uint64_t) * starts_.size();
 }
 
 void SequenceReplay::push(const Frame& f, const float* h, const float* c, std::uint64_t episode_start) {
@@ -43,6 +45,11 @@ void SequenceReplay::push(const Frame& f, const float* h, const float* c, std::u
   flags_[s] = 0;
   actions_[s] = 0;
   teachers_[s] = -1;
+  if (config_.teacher_margins > 0) {
+    const auto M = static_cast<std::size_t>(config_.teacher_margins);
+    std::fill(margins_.begin() + static_cast<std::ptrdiff_t>(s * M), margins_.begin() + static_cast<std::ptrdiff_t>((s + 1) * M),
+              std::uint8_t{255});
+  }
   rewards_[s] = 0;
   starts_[s] = episode_start;
   ++next_;
@@ -57,7 +64,7 @@ void SequenceReplay::beginEpisode(const Frame& first, const float* h, const floa
 }
 
 void SequenceReplay::append(int action, float reward, bool terminal, const Frame& next, const float* h,
-                            const float* c, int teacher) {
+                            const float* c, int teacher, const std::uint8_t* margins) {
   if (!open_) throw Error("SequenceReplay::append: no running episode (call beginEpisode first)");
   if (teacher < -1 || teacher > 127)
     throw Error("SequenceReplay::append: teacher action " + std::to_string(teacher) + " outside [-1, 127]");
@@ -66,6 +73,9 @@ void SequenceReplay::append(int action, float reward, bool terminal, const Frame
   push(next, h, c, current_start_);
   actions_[s] = action;
   teachers_[s] = static_cast<std::int8_t>(teacher);
+  if (config_.teacher_margins > 0 && margins)
+    std::memcpy(margins_.data() + s * static_cast<std::size_t>(config_.teacher_margins), margins,
+                static_cast<std::size_t>(config_.teacher_margins));
   rewards_[s] = reward;
   flags_[s] = static_cast<std::uint8_t>(1 | (terminal ? 2 : 0));
   if (terminal) open_ = false;
@@ -168,6 +178,7 @@ void SequenceReplay::save(std::vector<TensorRecord>& out) const {
   out.push_back(rawView("replay.actions", DType::Int32, actions_));
   // int8 labels as their two's-complement bytes (−1 = 0xFF): the container has no int8 type
   out.push_back(rawView("replay.teachers", DType::UInt8, teachers_));
+  if (config_.teacher_margins > 0) out.push_back(rawView("replay.margins", DType::UInt8, margins_));
   out.push_back(rawView("replay.rewards", DType::Float32, rewards_));
   out.push_back(rawView("replay.flags", DType::UInt8, flags_));
   out.push_back(rawView("replay.starts", DType::UInt64, starts_));
@@ -198,6 +209,12 @@ void SequenceReplay::load(const Container& c) {
   } else {
     std::fill(teachers_.begin(), teachers_.end(), std::int8_t{-1});  // written before teacher labels
   }
+  if (c.find("replay.margins") && config_.teacher_margins == 0)
+    throw FormatError("checkpoint: the replay holds teacher margins, the configuration none");
+  if (c.find("replay.margins"))
+    unraw(c, "replay.margins", DType::UInt8, margins_);
+  else
+    std::fill(margins_.begin(), margins_.end(), std::uint8_t{255});  // written without margins
   unraw(c, "replay.rewards", DType::Float32, rewards_);
   unraw(c, "replay.flags", DType::UInt8, flags_);
   unraw(c, "replay.starts", DType::UInt64, starts_);

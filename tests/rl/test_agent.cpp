@@ -238,6 +238,46 @@ TEST(DqnAgentMargin, ValuesByHand) {
   EXPECT_THROW(largeMarginLoss<float>(qb, {0, 1}, 0.8f, dqb), ShapeError);
 }
 
+TEST(DqnAgentMargin, PerActionMarginsByHand) {
+  Matrix<double> q(3, 2), l(3, 2), dq;
+  q << 1, 1,  //
+      2, 2,   //
+      0.5, 0.5;
+  l << 0.9, 0,  // the label's own margin is never used
+      0.1, 0.1,  //
+      2.0, 2.0;
+  // column 0, label 0: max(1, 2 + 0.1, 0.5 + 2) − 1 = 1.5 (the far action); column 1, label 1:
+  // max(1 + 0, 2, 0.5 + 2) − 2 = 0.5
+  EXPECT_DOUBLE_EQ(largeMarginLoss<double>(q, {0, 1}, 0.8, dq, nullptr, nullptr, &l), (1.5 + 0.5) / 2);
+  EXPECT_EQ(dq(2, 0), 0.5);
+  EXPECT_EQ(dq(0, 0), -0.5);
+  EXPECT_EQ(dq(2, 1), 0.5);
+  EXPECT_EQ(dq(1, 1), -0.5);
+  EXPECT_EQ(dq(1, 0), 0.0);
+  // margins all equal to `margin`: the plain loss
+  Matrix<double> same = Matrix<double>::Constant(3, 2, 0.8), dq2;
+  EXPECT_EQ(largeMarginLoss<double>(q, {0, 1}, 0.8, dq, nullptr, nullptr, &same),
+            largeMarginLoss<double>(q, {0, 1}, 0.8, dq2));
+  EXPECT_EQ(dq, dq2);
+  Matrix<double> wrong(2, 2);
+  EXPECT_THROW(largeMarginLoss<double>(q, {0, 1}, 0.8, dq, nullptr, nullptr, &wrong), ShapeError);
+}
+
+TEST(DqnAgentMargin, PerActionMarginGradientMatchesCentralDifferences) {
+  using drqn::rl::test::Md;
+  Rng rng(22);
+  const int A = 5, B = 8;
+  Md q = drqn::rl::test::randomMatrix(A, B, rng);
+  Md l = (drqn::rl::test::randomMatrix(A, B, rng).array() + 1.0) * 0.5;
+  std::vector<int> teacher(B);
+  for (int b = 0; b < B; ++b) teacher[static_cast<std::size_t>(b)] = b % 4 == 3 ? -1 : static_cast<int>(rng.uniformInt(A));
+  Md dq, dq2;
+  auto loss = [&] { return largeMarginLoss<double>(q, teacher, 0.4, dq2, nullptr, nullptr, &l); };
+  EXPECT_GT(largeMarginLoss<double>(q, teacher, 0.4, dq, nullptr, nullptr, &l), 0.0);
+  EXPECT_GT(dq.cwiseAbs().sum(), 0.0);
+  EXPECT_LT(drqn::rl::test::checkGradient(q, dq, loss, rng), 1e-8);
+}
+
 TEST(DqnAgentMargin, CountsTheLabelsTheGreedyActionMatches) {
   Matrix<float> q(3, 4), dq;
   q << 1, 3, 2, 2,  //
@@ -682,6 +722,53 @@ TEST(DqnAgent, LearningRateScheduleSetsEachUpdatesRate) {
     EXPECT_GT(df.cwiseAbs().maxCoeff(), 0.0f) << ps[i]->name;
     EXPECT_LE((ds - 0.1f * df).cwiseAbs().maxCoeff(), 1e-6f * (1.0f + df.cwiseAbs().maxCoeff())) << ps[i]->name;
   }
+}
+
+TEST(DqnAgent, TeacherMarginsOfAllFullAreThePlainLargeMarginLoss) {
+  // Margins 255 on every action (or none given) are `margin` on every action: the same updates
+  // as without teacher_margins; other margins give other updates, and resume exactly.
+  DqnConfig c = memoryConfig(true, 6);
+  c.margin_weight = 1.0;
+  DqnConfig with = c;
+  with.teacher_margins = true;
+  DqnAgent plain(c), full(with), unset(with), graded(with);
+  Memory env(4);
+  Rng actions(5);
+  const std::uint8_t all[2] = {255, 255}, some[2] = {40, 200};
+  for (int e = 0; e < 30; ++e) {
+    const Frame f0 = env.reset();
+    for (DqnAgent* a : {&plain, &full, &unset, &graded}) a->beginEpisode(f0);
+    bool done = false;
+    while (!done) {
+      const int a = static_cast<int>(actions.uniformInt(2));
+      const int cue = env.cue;
+      const float r = env.step(a, done);
+      const Frame f = env.frame();
+      plain.observe(a, r, done, f, cue);
+      full.observe(a, r, done, f, cue, all);
+      unset.observe(a, r, done, f, cue);
+      graded.observe(a, r, done, f, cue, some);
+    }
+  }
+  EXPECT_EQ(full.replay().teacherMargins(1)[1], 255);
+  EXPECT_EQ(graded.replay().teacherMargins(1)[1], 200);
+  bool differ = false;
+  for (int i = 0; i < 20; ++i) {
+    const UpdateStats sp = plain.update(), sf = full.update(), su = unset.update(), sg = graded.update();
+    EXPECT_EQ(sp.loss, sf.loss);
+    EXPECT_EQ(sp.loss, su.loss);
+    differ |= sg.margin_loss != sp.margin_loss;
+  }
+  expectSameParameters(plain, full);
+  expectSameParameters(plain, unset);
+  EXPECT_TRUE(differ);
+  const std::string path = tempPath("ckpt_margins.drqn");
+  graded.saveCheckpoint(path);
+  DqnAgent back(with);
+  back.loadCheckpoint(path);
+  std::remove(path.c_str());
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(graded.update().loss, back.update().loss);
+  expectSameParameters(graded, back);
 }
 
 TEST(DqnAgent, CheckpointWithTeacherLabelsResumesExactly) {

@@ -161,6 +161,67 @@ TEST(Replay, TeacherLabelsRoundTripThroughACheckpoint) {
   EXPECT_THROW(w.load(wrong), FormatError);
 }
 
+// Margins (bytes per action) stored with each transition: (episode·7 + step + a) % 256 for a
+// labelled step, none (all 255) for the others.
+std::uint8_t marginOf(int episode, int step, int a) { return static_cast<std::uint8_t>((episode * 7 + step + a) % 256); }
+
+TEST(Replay, TeacherMarginsAreKeptWithTheirTransitionsAndRoundTrip) {
+  ReplayConfig cfg = config(120, 7);
+  cfg.teacher_margins = 3;
+  SequenceReplay a(cfg);
+  EXPECT_EQ(a.memoryBytes(), SequenceReplay(config(120, 7)).memoryBytes() + 120u * 3);
+  Maker m;
+  Rng rng(8);
+  for (int e = 0; e < 40; ++e) {
+    const int len = 1 + static_cast<int>(rng.uniformInt(9));
+    a.beginEpisode(m.make(e, 0));
+    for (int t = 0; t < len; ++t) {
+      std::uint8_t mg[3] = {marginOf(e, t, 0), marginOf(e, t, 1), marginOf(e, t, 2)};
+      a.append(t % 3, 0.0f, t == len - 1, m.make(e, t + 1), nullptr, nullptr, t % 3, t % 2 == 0 ? mg : nullptr);
+    }
+  }
+  ASSERT_GT(a.totalFrames(), 120u);
+  auto expectMargins = [&](const SequenceReplay& r) {
+    int checked = 0;
+    for (std::uint64_t g = r.totalFrames() - r.size(); g + 1 < r.totalFrames(); ++g) {
+      if (!r.valid(g)) continue;
+      const int e = r.map(g)[0], t = r.map(g)[1];
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(r.teacherMargins(g)[k], t % 2 == 0 ? marginOf(e, t, k) : 255) << g;
+      ++checked;
+    }
+    EXPECT_GT(checked, 50);
+  };
+  expectMargins(a);
+  EXPECT_EQ(SequenceReplay(config(120, 7)).teacherMargins(0), nullptr);
+
+  Container c;
+  c.kind = FileKind::Checkpoint;
+  a.save(c.tensors);
+  ASSERT_NE(c.find("replay.margins"), nullptr);
+  const std::string path = (drqn::test::tempDir() / "rl_test_replay_margins.drqn").string();
+  writeContainer(path, c);
+  const Container back = readContainer(path, FileKind::Checkpoint);
+  std::remove(path.c_str());
+  SequenceReplay b(cfg);
+  b.load(back);
+  expectMargins(b);
+
+  // without "replay.margins" (a run without them): every margin 255; into a replay without
+  // margins, a checkpoint with them is refused
+  Container legacy = back;
+  legacy.tensors.erase(std::remove_if(legacy.tensors.begin(), legacy.tensors.end(),
+                                      [](const TensorRecord& r) { return r.name == "replay.margins"; }),
+                       legacy.tensors.end());
+  SequenceReplay old(cfg);
+  old.load(legacy);
+  for (std::uint64_t g = old.totalFrames() - old.size(); g < old.totalFrames(); ++g)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(old.teacherMargins(g)[k], 255);
+  SequenceReplay plain(config(120, 7));
+  EXPECT_THROW(plain.load(back), FormatError);
+  EXPECT_NO_THROW(plain.load(legacy));
+}
+
 TEST(Replay, WindowsNeverCrossEpisodes) {
   SequenceReplay r(config(1000, 1, 4));
   fill(r, 60, 2);

@@ -71,6 +71,11 @@ struct DqnConfig {
   /// update sees twice the layouts and the greedy policy learns to be symmetric. 0: off. Needs
   /// state_dim >= 4, mirror_actions, and no stored_state (stored LSTM states are unmirrored).
   double mirror = 0.0;
+  /// Labels come with the teacher's margin for every action (observe()'s `margins`, bytes, 255 =
+  /// `margin`): in the large-margin loss an action a ≠ a_E must trail the label by
+  /// margin · m_a / 255, so that an action the teacher rates nearly as good is barely pushed down
+  /// and one it rates bad (a collision) by the whole margin. false: every a ≠ a_E by `margin`.
+  bool teacher_margins = false;
   /// mirror_actions[a]: the action that is a's mirror image (an involution over num_actions
   /// actions); empty when mirror is 0.
   std::vector<int> mirror_actions;
@@ -101,9 +106,11 @@ struct UpdateStats {
 /// `labelled` (optional) receives the number of labelled columns, `agreed` (optional) the number
 /// of those whose greedy action (argmax q, ties to the lowest index) is the teacher's. Throws ShapeError when
 /// teacher.size() != B and Error for a label outside [−1, A).
+/// margins (optional, A × B): per-action margins that replace `margin` (margin·[a ≠ teacher_b]
+/// becomes margins(a, b)·[a ≠ teacher_b]); ShapeError when not A × B.
 template <typename S>
 S largeMarginLoss(const Matrix<S>& q, const std::vector<int>& teacher, S margin, Matrix<S>& dq,
-                  int* labelled = nullptr, int* agreed = nullptr);
+                  int* labelled = nullptr, int* agreed = nullptr, const Matrix<S>* margins = nullptr);
 
 /// The learning agent. Typical loop (the driver's):
 ///   agent.beginEpisode(f0);
@@ -123,8 +130,10 @@ class DqnAgent {
   /// replay and pushes the next frame into the history. terminal: success or collision (no
   /// bootstrap); a timeout is not terminal — start the next episode with beginEpisode().
   /// teacher: the teacher's action at the last frame (a label for the large-margin loss), −1
-  /// for none; throws Error outside [−1, num_actions).
-  void observe(int action, float reward, bool terminal, const Frame& next, int teacher = -1);
+  /// for none; throws Error outside [−1, num_actions). margins: with teacher_margins, the
+  /// teacher's num_actions margin bytes for this step (null: all 255); ignored otherwise.
+  void observe(int action, float reward, bool terminal, const Frame& next, int teacher = -1,
+               const std::uint8_t* margins = nullptr);
   /// True once the replay holds at least batch_size frames.
   bool canUpdate() const;
   /// One gradient step on a sampled minibatch. Throws Error if the replay is empty.
@@ -178,7 +187,7 @@ class DqnAgent {
   std::vector<int> teacher_;
   std::vector<char> mirrored_;  // per sample of the current update
   Workspace<float> ws_cur_, ws_next_, ws_tgt_, ws_burn_;
-  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_, dq_margin_, velocities_;
+  Matrix<float> h0_, c0_, h0n_, c0n_, h0t_, c0t_, dq_, dq_margin_, velocities_, margins_;
   Vector<float> y_, pred_, grad_;
 };
 

@@ -19,6 +19,9 @@ struct ReplayConfig {
   int history = 3;     ///< frames one sample needs, NetworkConfig::historyFrames()
   int burn_in = 0;     ///< extra frames before the window (R2D2 burn-in)
   int lstm_hidden = 0; ///< > 0: store the LSTM state (h, c) before each frame (R2D2 stored state)
+  /// > 0: store this many per-action margins (bytes, 255 = the full margin) with each transition,
+  /// the teacher's cost of each action beside its label (all 255 when none is given)
+  int teacher_margins = 0;
   std::uint64_t seed = 0;
 };
 
@@ -53,8 +56,9 @@ class SequenceReplay {
   /// led to; teacher: the teacher's action at the latest frame (a demonstration label, −1 for
   /// none, else 0 … 127). Throws Error when no episode was begun or the last one ended
   /// terminal, or for a teacher action out of range.
+  /// margins: teacher_margins bytes for the transition (copied), or null for all 255.
   void append(int action, float reward, bool terminal, const Frame& next, const float* h = nullptr,
-              const float* c = nullptr, int teacher = -1);
+              const float* c = nullptr, int teacher = -1, const std::uint8_t* margins = nullptr);
 
   /// Frames currently stored.
   std::size_t size() const { return size_; }
@@ -85,12 +89,19 @@ class SequenceReplay {
 
   /// Teacher's action recorded with transition g (−1: none).
   int teacher(std::uint64_t g) const { return teachers_[slot(g)]; }
+  /// The teacher's per-action margins recorded with transition g (teacher_margins bytes), or
+  /// null when the config stores none.
+  const std::uint8_t* teacherMargins(std::uint64_t g) const {
+    return config_.teacher_margins > 0 ? margins_.data() + slot(g) * static_cast<std::size_t>(config_.teacher_margins)
+                                       : nullptr;
+  }
 
   /// Appends the stored frames and counters (for checkpoints) as tensors named "replay.*"; the
   /// large ones view this replay's buffers (TensorRecord::view): write them before it changes.
   void save(std::vector<TensorRecord>& out) const;
   /// Restores save(); throws FormatError when the tensors do not fit this config. A checkpoint
-  /// written before teacher labels existed (no "replay.teachers") loads with every label −1.
+  /// written before teacher labels existed (no "replay.teachers") loads with every label −1, one
+  /// without "replay.margins" with every margin 255.
   void load(const Container& c);
 
  private:
@@ -102,6 +113,7 @@ class SequenceReplay {
   std::vector<float> states_, rnn_;
   std::vector<std::int32_t> actions_;
   std::vector<std::int8_t> teachers_;  // teacher's action per transition, −1: none
+  std::vector<std::uint8_t> margins_;  // teacher_margins bytes per transition
   std::vector<float> rewards_;
   std::vector<std::uint8_t> flags_;  // bit 0: transition recorded, bit 1: terminal
   std::vector<std::uint64_t> starts_;
