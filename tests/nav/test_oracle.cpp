@@ -211,6 +211,62 @@ TEST(Oracle, CommitKeepsTheTurnWhereTheOtherWayIsNearlyAsGood) {
   EXPECT_GT(label(90.0, 0.6, 1.0), 0.0);
 }
 
+// Label margins: 0 for the label, graded by score elsewhere. Facing the goal in the open, the
+// margins are symmetric in the turn and grow with it; facing a wall, the actions whose held path
+// is not clear get the full margin (255).
+TEST(Oracle, LabelMarginsGradeTheOtherActionsByScore) {
+  OracleConfig config;
+  config.margin_scale_m = 2.0;
+  {
+    sim::Env env;
+    sim::Observation obs = env.reset(emptyRoom(), 1);
+    OraclePolicy oracle(config);
+    oracle.attach(&env);
+    oracle.reset();
+    std::uint8_t m[perception::kNumActions];
+    EXPECT_THROW(oracle.labelMargins(0, m), Error);  // before act()
+    const int label = oracle.act(obs);
+    EXPECT_EQ(label, perception::actionIndex(0.6, 0.0));
+    oracle.labelMargins(label, m);
+    EXPECT_EQ(m[label], 0);
+    for (int v = 0; v < 4; ++v) {
+      for (int w = 0; w < 3; ++w) EXPECT_EQ(m[7 * v + w], m[7 * v + 6 - w]) << v << " " << w;  // ω ↔ −ω
+      for (int w = 3; w < 6; ++w) EXPECT_LT(m[7 * v + w], m[7 * v + w + 1]) << v << " " << w;  // more turn, more margin
+      EXPECT_LT(m[7 * v + 6], 255);  // all clear, none beyond the scale
+    }
+    EXPECT_GT(m[perception::actionIndex(0.0, 0.0)], m[perception::actionIndex(0.6, 0.3)]);
+    EXPECT_THROW(oracle.labelMargins(28, m), Error);
+  }
+  {
+    sim::Scenario s = gapRoom();
+    s.start_x_m = -0.45;  // 0.1 m from the wall's face: straight on is not clear
+    s.start_y_m = -1.0;
+    sim::Env env;
+    sim::Observation obs = env.reset(s, 1);
+    OraclePolicy oracle(config);
+    oracle.attach(&env);
+    oracle.reset();
+    const int label = oracle.act(obs);
+    std::uint8_t m[perception::kNumActions];
+    oracle.labelMargins(label, m);
+    EXPECT_EQ(m[label], 0);
+    EXPECT_TRUE(oracle.isClear(label));
+    int unclear = 0;
+    for (int a = 0; a < perception::kNumActions; ++a) {
+      if (a == label) continue;
+      if (!oracle.isClear(a)) {
+        EXPECT_EQ(m[a], 255) << a;
+        ++unclear;
+      }
+    }
+    EXPECT_FALSE(oracle.isClear(perception::actionIndex(0.6, 0.0)));
+    EXPECT_GT(unclear, 0);
+  }
+  OraclePolicy plain;
+  std::uint8_t m[perception::kNumActions];
+  EXPECT_THROW(plain.labelMargins(0, m), Error);  // margin_scale 0
+}
+
 TEST(Oracle, KeysReadAndRefuseBadValues) {
   const OracleConfig c = OracleConfig::fromYaml(YAML::Load("{unseen_margin: 0.3, margin: 0.05}"));
   EXPECT_EQ(c.unseen_margin_m, 0.3);
@@ -231,6 +287,8 @@ TEST(Oracle, KeysReadAndRefuseBadValues) {
   EXPECT_NE(message("{route: map}").find("route"), std::string::npos);
   EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{commit: 0.1}")).commit_m, 0.1);
   EXPECT_NE(message("{commit: -0.1}").find("commit"), std::string::npos);
+  EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{margin_scale: 0.3}")).margin_scale_m, 0.3);
+  EXPECT_NE(message("{margin_scale: -1}").find("margin_scale"), std::string::npos);
 }
 
 // The teacher's quality on seeds 1000-1007 of each family (tuning seeds): it reaches the goal in

@@ -384,7 +384,9 @@ TEST(Trainer, ShortRunImprovesHeldOutSuccess) {
 class TrainerTeacherResume : public ::testing::TestWithParam<const char*> {};
 TEST_P(TrainerTeacherResume, GivesTheSameWeights) {
   TrainConfig c = tinyConfig();
-  c.train.teacher = GetParam();
+  const std::string param = GetParam();
+  c.train.teacher = param == "oracle-margins" ? "oracle" : param;
+  if (param == "oracle-margins") c.oracle.margin_scale_m = 0.3;
   c.train.teacher_steps = 200;
   c.agent.margin_weight = 1.0;
   c.validate();
@@ -392,6 +394,7 @@ TEST_P(TrainerTeacherResume, GivesTheSameWeights) {
   // The teacher changed the run: without it the same seed trains other weights.
   c.train.teacher = "none";
   c.train.teacher_steps = 0;
+  c.oracle.margin_scale_m = 0.0;
   c.train.learning_starts = 40;
   c.train.eval_every = 0;
   c.train.total_env_steps = 240;
@@ -404,7 +407,46 @@ TEST_P(TrainerTeacherResume, GivesTheSameWeights) {
   }
   EXPECT_NE(bytesOf(taught / "final.bin"), bytesOf(plain / "final.bin"));
 }
-INSTANTIATE_TEST_SUITE_P(Trainer, TrainerTeacherResume, ::testing::Values("hybrid", "oracle"));
+INSTANTIATE_TEST_SUITE_P(Trainer, TrainerTeacherResume, ::testing::Values("hybrid", "oracle", "oracle-margins"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           std::string n = i.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+// With oracle.margin_scale the replay keeps the oracle's margins beside its labels: 0 at the
+// label, 255 at some actions (not clear, or beyond the scale), graded ones in between.
+TEST(Trainer, OracleMarginsReachTheReplay) {
+  TrainConfig c = tinyConfig();
+  c.train.teacher = "oracle";
+  c.train.teacher_steps = 300;
+  c.train.total_env_steps = 300;
+  c.train.eval_every = 0;
+  c.agent.margin_weight = 1.0;
+  c.oracle.margin_scale_m = 0.3;
+  c.validate();
+  EXPECT_TRUE(c.dqnAgent().teacher_margins);
+  const fs::path dir = freshDir("oracle_margins");
+  Trainer t(c, dir.string(), false);
+  std::atomic<bool> stop{false};
+  t.run(stop, {});
+  const rl::SequenceReplay& r = t.agent().replay();
+  int labelled = 0, full = 0, graded = 0;
+  for (std::uint64_t g = r.totalFrames() - r.size(); g + 1 < r.totalFrames(); ++g) {
+    if (r.teacher(g) < 0) continue;
+    ++labelled;
+    const std::uint8_t* m = r.teacherMargins(g);
+    EXPECT_EQ(m[r.teacher(g)], 0) << g;
+    for (int a = 0; a < 28; ++a) full += m[a] == 255, graded += m[a] > 0 && m[a] < 255;
+  }
+  EXPECT_GT(labelled, 200);
+  EXPECT_GT(full, 0);
+  EXPECT_GT(graded, 0);
+  TrainConfig bad = c;
+  bad.train.teacher = "none";
+  bad.train.teacher_steps = 0;
+  EXPECT_THROW(bad.validate(), Error);
+}
 
 TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   auto message = [](const std::string& yaml) {

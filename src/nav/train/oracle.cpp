@@ -34,6 +34,7 @@ void OracleConfig::validate() const {
   nonnegative(heading_weight, "heading_weight");
   nonnegative(unseen_margin_m, "unseen_margin");
   nonnegative(commit_m, "commit");
+  nonnegative(margin_scale_m, "margin_scale");
 }
 
 OracleConfig OracleConfig::fromYaml(const YAML::Node& node) {
@@ -354,6 +355,7 @@ int OraclePolicy::act(const perception::Observation& observation) {
     collectUnseen(pose);
     need_unseen = std::min(config_.unseen_margin_m, unseenClearance(pose.x_m, pose.y_m) - 1e-3);
   }
+  last_need_ = need, last_need_unseen_ = need_unseen;
   const int choice = choose(pose, need, need_unseen);
   // Commit: the robot turns one way (the observation's ω) and the choice turns the other; the
   // best clear action that keeps the turn's sense is taken when it scores within commit_m.
@@ -369,6 +371,30 @@ int OraclePolicy::act(const perception::Observation& observation) {
     if (sc < keep_score) keep_score = sc, keep = a;
   }
   return keep >= 0 && keep_score <= choice_score + config_.commit_m ? keep : choice;
+}
+
+void OraclePolicy::labelMargins(int label, std::uint8_t* out) const {
+  if (!(config_.margin_scale_m > 0)) throw Error("oracle: labelMargins needs margin_scale > 0");
+  if (!env_ || last_need_ == kNoAct) throw Error("oracle: labelMargins before act()");
+  if (label < 0 || label >= perception::kNumActions)
+    throw Error("oracle: label " + std::to_string(label) + " outside [0, 28)");
+  const core::Pose2D pose = env_->pose();
+  std::array<double, perception::kNumActions> sc{};
+  double best = kInf;
+  for (int a = 0; a < perception::kNumActions; ++a) {
+    sc[static_cast<std::size_t>(a)] = score(pose, a, last_need_, last_need_unseen_);
+    best = std::min(best, sc[static_cast<std::size_t>(a)]);
+  }
+  const double base = std::isfinite(sc[static_cast<std::size_t>(label)]) ? sc[static_cast<std::size_t>(label)] : best;
+  for (int a = 0; a < perception::kNumActions; ++a) {
+    const double s = sc[static_cast<std::size_t>(a)];
+    double m = 1.0;
+    if (a == label)
+      m = 0.0;
+    else if (std::isfinite(s) && std::isfinite(base))
+      m = std::clamp((s - base) / config_.margin_scale_m, 0.0, 1.0);
+    out[a] = static_cast<std::uint8_t>(std::lround(255.0 * m));
+  }
 }
 
 double OraclePolicy::score(const core::Pose2D& pose, int action, double need, double need_unseen) const {

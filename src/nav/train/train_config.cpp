@@ -183,6 +183,7 @@ rl::PpoConfig TrainConfig::ppoAgent() const {
 
 rl::DqnConfig TrainConfig::dqnAgent() const {
   rl::DqnConfig a = agent;
+  a.teacher_margins = train.teacher == "oracle" && oracle.margin_scale_m > 0;
   if (a.mirror > 0 && a.mirror_actions.empty() && a.network.num_actions == perception::kNumActions)
     for (int i = 0; i < perception::kNumActions; ++i) {
       const perception::Velocity v = perception::actionVelocity(i);
@@ -281,6 +282,7 @@ void TrainConfig::validate() const {
   if (t.teacher_steps < 0) bad("train.teacher_steps", "must be >= 0");
   if (!(t.teacher_floor >= 0 && t.teacher_floor <= 1)) bad("train.teacher_floor", "must be in [0, 1]");
   if (t.teacher_floor > 0 && t.teacher == "none") bad("train.teacher_floor", "needs train.teacher");
+  if (oracle.margin_scale_m > 0 && t.teacher != "oracle") bad("oracle.margin_scale", "needs train.teacher: oracle");
   if (t.timeout_replay_steps < 0) bad("train.timeout_replay_steps", "must be >= 0");
   if (t.timeout_replay_steps > 0 && isPpo()) bad("train.timeout_replay_steps", "dqn only (ppo keeps no replay)");
   if (t.sync_every < 1) bad("train.sync_every", "must be >= 1");

@@ -88,6 +88,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out_dir, bool res
     if (config_.train.teacher == "oracle") {
       auto oracle = std::make_unique<OraclePolicy>(config_.oracle);
       oracle->attach(&slots_.back()->env);
+      slots_.back()->oracle = oracle.get();
       slots_.back()->teacher = std::move(oracle);
     } else if (config_.train.teacher != "none") {
       slots_.back()->teacher = buildStack(std::make_unique<GreedyGoalPolicy>(),
@@ -189,6 +190,10 @@ int Trainer::teacherLabel(EnvSlot& s) {
   s.teacher->sense(s.env.costmap());
   const int a = s.teacher->act(s.obs);
   s.teachers.push_back(a);
+  if (s.oracle && config_.oracle.margin_scale_m > 0) {
+    s.margins.resize(s.margins.size() + perception::kNumActions);
+    s.oracle->labelMargins(a, s.margins.data() + s.margins.size() - perception::kNumActions);
+  }
   return a;
 }
 
@@ -216,7 +221,7 @@ void Trainer::startEpisode(EnvSlot& s, int level) {
     s.steering->steer(s.obs);
   }
   if (s.teacher) s.teacher->reset();
-  s.maps.clear(), s.states.clear(), s.actions.clear(), s.teachers.clear(), s.rewards.clear();
+  s.maps.clear(), s.states.clear(), s.actions.clear(), s.teachers.clear(), s.margins.clear(), s.rewards.clear();
   s.ret = 0.0;
   const auto& net = config_.networkConfig();
   s.pushFrame(s.obs, net.map_height, net.map_width);
@@ -313,6 +318,7 @@ void Trainer::stepSlots(std::size_t begin, std::size_t end, std::size_t stride) 
       d.maps.swap(s.maps), d.states.swap(s.states);
       d.actions.swap(s.actions), d.rewards.swap(s.rewards);
       d.teachers.swap(s.teachers);
+      d.margins.swap(s.margins);
       d.ret = s.ret;
       d.level = s.level;
       d.mixed = s.mixed;
@@ -337,7 +343,8 @@ void Trainer::finishEpisode(const FinishedEpisode& d) {
     for (std::size_t t = first; t < steps; ++t) {
       const bool last = t + 1 == steps;
       agent_->observe(d.actions[t], static_cast<float>(d.rewards[t] * config_.train.reward_scale),
-                      last && !d.timeout, d.frame(t + 1, hw), d.labelled() ? d.teachers[t] : -1);
+                      last && !d.timeout, d.frame(t + 1, hw), d.labelled() ? d.teachers[t] : -1,
+                      d.margins.empty() ? nullptr : d.margins.data() + t * perception::kNumActions);
     }
   }
   EpisodeLog log;

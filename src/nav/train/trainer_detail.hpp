@@ -73,6 +73,7 @@ struct FinishedEpisode {
   std::vector<float> states;
   std::vector<int> actions;
   std::vector<int> teachers;  ///< the teacher's action for each step; empty without a teacher
+  std::vector<std::uint8_t> margins;  ///< 28 margin bytes per step (oracle.margin_scale); else empty
   std::vector<float> rewards;
 
   bool labelled() const { return !teachers.empty(); }
@@ -100,11 +101,13 @@ struct Trainer::EnvSlot {
   sim::Observation obs;
   std::optional<WaypointSteering> steering;  // config.waypoints, when enabled
   std::unique_ptr<Policy> teacher;           // config.train.teacher's stack, when set
+  OraclePolicy* oracle = nullptr;            // the teacher, when it is the oracle
   // The running episode: the newest map and the state of every observation, and the steps.
   std::vector<std::uint8_t> maps;
   std::vector<float> states;
   std::vector<int> actions;
   std::vector<int> teachers;  // the teacher's action for each step (with a teacher)
+  std::vector<std::uint8_t> margins;  // its label's margins, 28 per step (oracle.margin_scale)
   std::vector<float> rewards;
   double ret = 0.0;
   // Set by a worker when the episode ended in this vector step; consumed by the main thread.

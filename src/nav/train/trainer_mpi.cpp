@@ -38,6 +38,7 @@ std::vector<std::uint8_t> packEpisode(const FinishedEpisode& d) {
   std::vector<std::int32_t> teachers(d.teachers.begin(), d.teachers.end());
   w.putArray(actions.data(), actions.size());
   w.putArray(teachers.data(), teachers.size());
+  w.putArray(d.margins.data(), d.margins.size());
   w.putArray(d.rewards.data(), d.rewards.size());
   return std::move(w.bytes);
 }
@@ -58,10 +59,12 @@ FinishedEpisode unpackEpisode(const std::vector<std::uint8_t>& bytes, int rank, 
   const auto teachers = r.getArray<std::int32_t>();
   d.actions.assign(actions.begin(), actions.end());
   d.teachers.assign(teachers.begin(), teachers.end());
+  d.margins = r.getArray<std::uint8_t>();
   d.rewards = r.getArray<float>();
   const std::size_t n = d.actions.size();
   if (!r.atEnd() || n == 0 || d.rewards.size() != n || d.maps.size() != (n + 1) * hw || d.states.size() != 4 * (n + 1) ||
-      (d.labelled() && d.teachers.size() != n)) {
+      (d.labelled() && d.teachers.size() != n) ||
+      (!d.margins.empty() && d.margins.size() != n * perception::kNumActions)) {
     throw Error("an episode from actor rank " + std::to_string(rank) + ": damaged (" + std::to_string(n) + " steps, " +
                 std::to_string(d.maps.size()) + " map bytes)");
   }

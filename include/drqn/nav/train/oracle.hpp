@@ -49,6 +49,11 @@ struct OracleConfig {
   /// error), m; 0: never. Its labels then follow from the student's own input (its ω) where two
   /// ways round are nearly as good, instead of flipping with the pose.
   double commit_m = 0.0;
+  /// Margins of its labels (train.teacher: oracle): an action's margin in the student's
+  /// large-margin loss is the full one when its held path is not clear, else its score's excess
+  /// over the label's (the fallback's score) over this many metres, capped at the full one; 0:
+  /// plain labels, every other action by the full margin.
+  double margin_scale_m = 0.0;
   void validate() const;           ///< throws Error naming the field
   /// The keys of `oracle:` in a training config and of `drqn-eval --set oracle.KEY=V`; absent
   /// keys keep their defaults; unknown keys and bad values throw Error naming them.
@@ -67,6 +72,7 @@ struct OracleConfig {
     v.choice("route", c.route, {{"truth", OracleRoute::Truth}, {"seen", OracleRoute::Seen}},
              "what the field is planned on: every obstacle, or the walls and the parts the costmap has shown");
     v("commit", c.commit_m, "m", "score slack within which the oracle keeps the robot's current turn sense");
+    v("margin_scale", c.margin_scale_m, "m", "score excess over the label's that earns an action the full margin (0: plain labels)");
   }
 };
 
@@ -102,6 +108,11 @@ class OraclePolicy : public Policy {
   /// clearance the oracle's own choices keep (margin_m, or what the robot has now when that is
   /// less) from every true obstacle. Valid after reset().
   bool isClear(int action) const;
+  /// The margins of the last act()'s label (at the same pose), one byte per action, 255 = the
+  /// full margin: 0 for the label, 255 for an action that is not clear, else the action's score
+  /// less the label's (the best clear score when the label is not clear), over margin_scale_m,
+  /// in [0, 1] · 255. Throws Error when no act() came before or margin_scale_m is 0.
+  void labelMargins(int label, std::uint8_t* out) const;
   /// Clearance of the robot's boundary at (x, y) (nearest cell), m; negative: a collision.
   double clearanceAt(double x_m, double y_m) const;
 
@@ -130,6 +141,8 @@ class OraclePolicy : public Policy {
 
   OracleConfig config_;
   const sim::Env* env_ = nullptr;
+  double last_need_ = kNoAct, last_need_unseen_ = 0.0;  // act()'s clearances, for labelMargins
+  static constexpr double kNoAct = -1e300;
   int nx_ = 0, ny_ = 0;
   double x0_ = 0.0, y0_ = 0.0;    // the grid's lower-left corner
   double block_value_ = 0.0;      // what fieldAt gives a blocked cell
