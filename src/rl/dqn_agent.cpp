@@ -211,7 +211,7 @@ void DqnAgent::fillWindows(Workspace<float>& ws, bool next, int first_step, int 
     fillSample<float>(
         n, steps, B, b, [&](int j) { return replay_.map(replay_.windowFrame(g, total, first_step + j)); },
         [&](int j) { return replay_.state(replay_.windowFrame(g, total, first_step + j)); }, ws);
-    if (!mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]) {
+    if (flipped(b)) {
       const int C = n.frames_per_step, W = n.map_width;
       for (int s = 0; s < steps; ++s) {
         const Eigen::Index col = static_cast<Eigen::Index>(s) * B + b;
@@ -230,9 +230,7 @@ void DqnAgent::fillWindows(Workspace<float>& ws, bool next, int first_step, int 
 
 int DqnAgent::action(int b) const {
   const int a = batch_[static_cast<std::size_t>(b)].action;
-  return !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]
-             ? config_.mirror_actions[static_cast<std::size_t>(a)]
-             : a;
+  return flipped(b) ? config_.mirror_actions[static_cast<std::size_t>(a)] : a;
 }
 
 void DqnAgent::shuffleVelocities(Workspace<float>& ws, int steps) {
@@ -340,9 +338,7 @@ UpdateStats DqnAgent::update() {
     for (int b = 0; b < B; ++b) {
       const int e = batch_[static_cast<std::size_t>(b)].teacher;
       teacher_[static_cast<std::size_t>(b)] =
-          e >= 0 && !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]
-              ? config_.mirror_actions[static_cast<std::size_t>(e)]
-              : e;
+          e >= 0 && flipped(b) ? config_.mirror_actions[static_cast<std::size_t>(e)] : e;
     }
     if (config_.teacher_margins) {
       // the margins at each sample's frame, mirrored with it (mirror_actions is an involution)
@@ -353,7 +349,7 @@ UpdateStats DqnAgent::update() {
       level[255] = static_cast<float>(config_.margin);
       for (int b = 0; b < B; ++b) {
         const std::uint8_t* m = replay_.teacherMargins(batch_[static_cast<std::size_t>(b)].index);
-        const bool flip = !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)];
+        const bool flip = flipped(b);
         for (int a = 0; a < A; ++a)
           margins_(a, b) = level[m[flip ? config_.mirror_actions[static_cast<std::size_t>(a)] : a]];
       }

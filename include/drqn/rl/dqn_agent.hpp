@@ -174,6 +174,8 @@ class DqnAgent {
   void burnIn(const Network<float>& net, bool next, Matrix<float>& h, Matrix<float>& c);
   /// velocity_shuffle on the first `steps` steps of ws's windows (draws from rng_).
   void shuffleVelocities(Workspace<float>& ws, int steps);
+  /// Whether sample b of the current update is mirrored.
+  bool flipped(int b) const { return !mirrored_.empty() && mirrored_[static_cast<std::size_t>(b)]; }
   /// The taken action of sample b as the update sees it (its mirror image when mirrored).
   int action(int b) const;
   DqnConfig config_;

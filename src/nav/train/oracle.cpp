@@ -335,11 +335,14 @@ double OraclePolicy::pathClearance(const core::Pose2D& pose, int action, core::P
   return lowest;
 }
 
+double OraclePolicy::need(const core::Pose2D& pose) const {
+  return std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
+}
+
 bool OraclePolicy::isClear(int action) const {
   if (!env_) throw Error("oracle: no environment attached");
   const core::Pose2D pose = env_->pose();
-  const double need = std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
-  return pathClearance(pose, action, nullptr) >= need;
+  return pathClearance(pose, action, nullptr) >= need(pose);
 }
 
 int OraclePolicy::act(const perception::Observation& observation) {
@@ -347,7 +350,7 @@ int OraclePolicy::act(const perception::Observation& observation) {
   if (field_.empty()) reset();
   if (config_.route == OracleRoute::Seen && learnShown()) buildField(route_clearance_);
   const core::Pose2D pose = env_->pose();
-  const double need = std::min(config_.margin_m, clearanceAt(pose.x_m, pose.y_m) - 1e-3);
+  const double need = this->need(pose);
   // The wider berth from unshown obstacles, relaxed to what the robot has now (so that some
   // motion that does not come nearer stays allowed).
   double need_unseen = -kInf;

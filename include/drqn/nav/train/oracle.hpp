@@ -117,6 +117,8 @@ class OraclePolicy : public Policy {
   double clearanceAt(double x_m, double y_m) const;
 
  private:
+  // The clearance its held paths must keep from `pose`: margin_m, or what the robot has when less.
+  double need(const core::Pose2D& pose) const;
   double fieldAt(double x, double y) const;  // costToGo with blocked cells at a large finite value
   // Lowers `grid` (per cell clearance, m) to the clearance from primitive p.
   void addClearance(std::vector<float>& grid, const sim::Primitive& p) const;
