@@ -17,6 +17,8 @@ void DqnConfig::validate() const {
   if (n_step < 1) throw ConfigError("DqnConfig: n_step must be >= 1, got " + std::to_string(n_step));
   if (target_period < 1) throw ConfigError("DqnConfig: target_period must be >= 1");
   if (!(tau >= 0 && tau <= 1)) throw ConfigError("DqnConfig: tau must be in [0, 1]");
+  if (!(average_tau >= 0 && average_tau <= 1))
+    throw ConfigError("DqnConfig: average_tau must be in [0, 1], got " + std::to_string(average_tau));
   if (!(epsilon_start >= 0 && epsilon_start <= 1 && epsilon_end >= 0 && epsilon_end <= 1))
     throw ConfigError("DqnConfig: epsilon values must be in [0, 1]");
   if (epsilon_decay_steps < 1) throw ConfigError("DqnConfig: epsilon_decay_steps must be >= 1");
@@ -159,7 +161,9 @@ DqnAgent::DqnAgent(const DqnConfig& config)
       opt_(config.optimizer),
       replay_(replayConfigOf(config)),
       sel_(config.network, config.stored_state),
-      rng_(config.seed ^ 0xAC7105EEDULL) {}
+      rng_(config.seed ^ 0xAC7105EEDULL) {
+  if (config_.average_tau > 0) average_.emplace(online_);
+}
 
 double DqnAgent::epsilon() const {
   const double f = std::min(1.0, static_cast<double>(env_steps_) / static_cast<double>(config_.epsilon_decay_steps));
@@ -179,7 +183,7 @@ int DqnAgent::act(bool explore) {
     ++env_steps_;
     if (rng_.uniform() < eps) return static_cast<int>(rng_.uniformInt(static_cast<std::uint64_t>(config_.network.num_actions)));
   }
-  return sel_.greedy(online_);
+  return sel_.greedy(policy());
 }
 
 void DqnAgent::observe(int action, float reward, bool terminal, const Frame& next, int teacher,
@@ -191,7 +195,7 @@ void DqnAgent::observe(int action, float reward, bool terminal, const Frame& nex
     throw Error("DqnAgent::observe: teacher action " + std::to_string(teacher) + " out of range [-1, " +
                 std::to_string(config_.network.num_actions) + ")");
   if (!std::isfinite(reward)) throw Error("DqnAgent::observe: reward is not finite");
-  sel_.push(next, online_);
+  sel_.push(next, policy());
   replay_.append(action, reward, terminal, next, config_.stored_state ? sel_.stateH().data() : nullptr,
                  config_.stored_state ? sel_.stateC().data() : nullptr, teacher,
                  config_.teacher_margins ? margins : nullptr);
@@ -373,18 +377,20 @@ UpdateStats DqnAgent::update() {
     target_.blendFrom(online_, static_cast<float>(config_.tau));
   else if (updates_ % config_.target_period == 0)
     target_.copyParametersFrom(online_);
+  if (average_) average_->blendFrom(online_, static_cast<float>(config_.average_tau));
   return st;
 }
 
 void DqnAgent::initParameters(const Network<float>& net) {
   online_.copyParametersFrom(net);
   target_.copyParametersFrom(net);
+  if (average_) average_->copyParametersFrom(net);
 }
 
 void DqnAgent::saveModel(const std::string& path) const {
   std::ostringstream meta;
   meta << "agent=dqn\nupdates=" << updates_ << "\nenv_steps=" << env_steps_ << "\nstored_state=" << (config_.stored_state ? 1 : 0) << "\n";
-  rl::saveModel(online_, path, meta.str());
+  rl::saveModel(policy(), path, meta.str());
 }
 
 void DqnAgent::saveCheckpoint(const std::string& path, bool include_replay) const {
@@ -399,6 +405,7 @@ void DqnAgent::saveCheckpoint(const std::string& path, bool include_replay) cons
   c.metadata = meta.str();
   appendParameters(online_, "online.", c.tensors);
   appendParameters(target_, "target.", c.tensors);
+  if (average_) appendParameters(*average_, "average.", c.tensors);
   detail::appendOptimizerState(opt_, const_cast<Network<float>&>(online_).parameters(), c.tensors);
   if (include_replay) replay_.save(c.tensors);
   writeContainer(path, c);
@@ -416,6 +423,7 @@ void DqnAgent::loadCheckpoint(const std::string& path) {
       throw FormatError("checkpoint recurrent mode differs from the agent's config");
     loadParameters(c, "online.", online_);
     loadParameters(c, "target.", target_);
+    if (average_) loadParameters(c, "average.", *average_);
     detail::loadOptimizerState(c, opt_, online_.parameters(), std::stoll(requireKey(kv, "optimizer_steps")));
     env_steps_ = std::stoll(requireKey(kv, "env_steps"));
     updates_ = std::stoll(requireKey(kv, "updates"));

@@ -385,8 +385,9 @@ class TrainerTeacherResume : public ::testing::TestWithParam<const char*> {};
 TEST_P(TrainerTeacherResume, GivesTheSameWeights) {
   TrainConfig c = tinyConfig();
   const std::string param = GetParam();
-  c.train.teacher = param == "oracle-margins" ? "oracle" : param;
+  c.train.teacher = param.rfind("oracle", 0) == 0 ? "oracle" : param;
   if (param == "oracle-margins") c.oracle.margin_scale_m = 0.3;
+  if (param == "oracle-average") c.agent.average_tau = 0.05;
   c.train.teacher_steps = 200;
   c.agent.margin_weight = 1.0;
   c.validate();
@@ -407,7 +408,7 @@ TEST_P(TrainerTeacherResume, GivesTheSameWeights) {
   }
   EXPECT_NE(bytesOf(taught / "final.bin"), bytesOf(plain / "final.bin"));
 }
-INSTANTIATE_TEST_SUITE_P(Trainer, TrainerTeacherResume, ::testing::Values("hybrid", "oracle", "oracle-margins"),
+INSTANTIATE_TEST_SUITE_P(Trainer, TrainerTeacherResume, ::testing::Values("hybrid", "oracle", "oracle-margins", "oracle-average"),
                          [](const ::testing::TestParamInfo<const char*>& i) {
                            std::string n = i.param;
                            std::replace(n.begin(), n.end(), '-', '_');
@@ -446,6 +447,42 @@ TEST(Trainer, OracleMarginsReachTheReplay) {
   bad.train.teacher = "none";
   bad.train.teacher_steps = 0;
   EXPECT_THROW(bad.validate(), Error);
+}
+
+TEST(Trainer, WeightAverageActsAndIsSaved) {
+  // With agent.average_tau the network that acts, is evaluated and is written as model.bin is the
+  // agent's weight average, not its online network.
+  TrainConfig c = tinyConfig();
+  c.agent.average_tau = 0.1;
+  c.train.total_env_steps = 200;
+  c.train.learning_starts = 40;
+  c.train.eval_every = 0;
+  c.validate();
+  EXPECT_DOUBLE_EQ(c.dqnAgent().average_tau, 0.1);
+  const fs::path dir = freshDir("weight_average");
+  Trainer t(c, dir.string(), false);
+  std::atomic<bool> stop{false};
+  t.run(stop, {});
+  ASSERT_GT(t.agent().updates(), 0);
+  EXPECT_EQ(&t.network(), &t.agent().policy());
+  EXPECT_NE(&t.network(), &t.agent().online());
+  t.saveModel((dir / "policy.bin").string());
+  t.agent().saveModel((dir / "agent.bin").string());
+  const auto values = [](const rl::Network<float>& n) {
+    std::vector<rl::Matrix<float>> v;
+    for (const auto* p : const_cast<rl::Network<float>&>(n).parameters()) v.push_back(p->value);
+    return v;
+  };
+  EXPECT_EQ(values(rl::loadModel((dir / "policy.bin").string())), values(t.agent().policy()));
+  EXPECT_NE(values(t.agent().policy()), values(t.agent().online()));
+  TrainConfig bad = c;
+  bad.agent.average_tau = -0.1;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("agent.average_tau"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TrainConfig, TeacherKeysAreCheckedByName) {

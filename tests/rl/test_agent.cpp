@@ -724,6 +724,55 @@ TEST(DqnAgent, LearningRateScheduleSetsEachUpdatesRate) {
   }
 }
 
+TEST(DqnAgent, WeightAverageIsThePolyakAverageOfTheOnlineWeights) {
+  // average_tau leaves the online training as it is; policy() is the running average
+  // average ← (1 − τ)·average + τ·online after each update, saveModel() writes it, and
+  // checkpoints resume it exactly.
+  const auto values = [](const Network<float>& n) {
+    std::vector<Matrix<float>> v;
+    for (const auto* p : const_cast<Network<float>&>(n).parameters()) v.push_back(p->value);
+    return v;
+  };
+  DqnConfig c = memoryConfig(true, 8);
+  DqnConfig avg = c;
+  avg.average_tau = 0.25;
+  DqnAgent plain(c), averaged(avg);
+  EXPECT_EQ(&plain.policy(), &plain.online());
+  EXPECT_NE(&averaged.policy(), &averaged.online());
+  feedMemory(plain, 20, 3, false);
+  feedMemory(averaged, 20, 3, false);
+  std::vector<Matrix<float>> expected = values(averaged.online());
+  EXPECT_EQ(values(averaged.policy()), expected);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(averaged.update().loss, plain.update().loss);
+    expectSameParameters(averaged, plain);
+    const auto online = values(averaged.online());
+    for (std::size_t i = 0; i < expected.size(); ++i) expected[i] = 0.75f * expected[i] + 0.25f * online[i];
+    EXPECT_EQ(values(averaged.policy()), expected);
+  }
+  EXPECT_NE(values(averaged.policy()), values(averaged.online()));
+  const std::string model = tempPath("avg_model.drqn");
+  averaged.saveModel(model);
+  EXPECT_EQ(values(loadModel(model)), expected);
+  std::remove(model.c_str());
+  const std::string path = tempPath("ckpt_avg.drqn");
+  averaged.saveCheckpoint(path);
+  DqnAgent resumed(avg);
+  resumed.loadCheckpoint(path);
+  EXPECT_EQ(values(resumed.policy()), expected);
+  averaged.update();
+  resumed.update();
+  expectSameParameters(averaged, resumed);
+  EXPECT_EQ(values(resumed.policy()), values(averaged.policy()));
+  // A checkpoint without the average does not load into an averaging agent.
+  plain.saveCheckpoint(path);
+  DqnAgent other(avg);
+  EXPECT_THROW(other.loadCheckpoint(path), FormatError);
+  std::remove(path.c_str());
+  avg.average_tau = 1.5;
+  EXPECT_THROW(avg.validate(), ConfigError);
+}
+
 TEST(DqnAgent, TeacherMarginsOfAllFullAreThePlainLargeMarginLoss) {
   // Margins 255 on every action (or none given) are `margin` on every action: the same updates
   // as without teacher_margins; other margins give other updates, and resume exactly.

@@ -28,6 +28,10 @@ struct DqnConfig {
   std::size_t replay_capacity = 200000;
   int target_period = 500;       ///< updates between target copies (the authors' code), when tau == 0
   double tau = 0.0;              ///< > 0: Polyak update target ← (1−τ)·target + τ·online after every update
+  /// > 0: an exponential moving average of the online weights, average ← (1−τ)·average +
+  /// τ·online after every update (τ = average_tau), is the agent's policy: it acts, and it is
+  /// what policy() and saveModel() give (Polyak–Ruppert averaging). 0: the online network is.
+  double average_tau = 0.0;
   double epsilon_start = 1.0;
   double epsilon_end = 0.1;
   std::int64_t epsilon_decay_steps = 100000;  ///< env steps of the linear 1 → 0.1 schedule
@@ -146,6 +150,8 @@ class DqnAgent {
   std::int64_t episodes() const { return episodes_; }
   const Network<float>& online() const { return online_; }
   const Network<float>& target() const { return target_; }
+  /// The network that acts and is saved: the weight average with average_tau > 0, else online().
+  const Network<float>& policy() const { return average_ ? *average_ : online_; }
   Network<float>& online() { return online_; }
   const SequenceReplay& replay() const { return replay_; }
   /// Q-values (A, 1) of the last act().
@@ -156,10 +162,10 @@ class DqnAgent {
   static void targets(const Matrix<float>& q_online_next, const Matrix<float>& q_target_next,
                       const std::vector<TransitionRef>& batch, double gamma, bool double_q, Vector<float>& y);
 
-  /// Starts the online and target networks from `net`'s parameters (fine-tuning); throws
+  /// Starts the online, target (and average) networks from `net`'s parameters (fine-tuning); throws
   /// ConfigError when its architecture is not this agent's.
   void initParameters(const Network<float>& net);
-  /// Writes the online network as a model file.
+  /// Writes policy() as a model file.
   void saveModel(const std::string& path) const;
   /// Writes networks, optimizer state, counters, generator states and (optionally) the replay.
   void saveCheckpoint(const std::string& path, bool include_replay = true) const;
@@ -180,6 +186,7 @@ class DqnAgent {
   int action(int b) const;
   DqnConfig config_;
   Network<float> online_, target_;
+  std::optional<Network<float>> average_;  // with average_tau > 0
   Optimizer opt_;
   SequenceReplay replay_;
   ActionSelector sel_;

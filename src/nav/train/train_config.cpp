@@ -229,6 +229,7 @@ void TrainConfig::validate() const {
   }
   if (a.target_period < 1 && !(a.tau > 0)) bad("agent.target_period", "must be >= 1 (or set tau)");
   if (!(a.tau >= 0 && a.tau <= 1)) bad("agent.tau", "must be in [0, 1]");
+  if (!(a.average_tau >= 0 && a.average_tau <= 1)) bad("agent.average_tau", "must be in [0, 1]");
   if (!(a.epsilon_start >= 0 && a.epsilon_start <= 1)) bad("agent.epsilon_start", "must be in [0, 1]");
   if (!(a.epsilon_end >= 0 && a.epsilon_end <= 1)) bad("agent.epsilon_end", "must be in [0, 1]");
   if (a.epsilon_decay_steps < 1) bad("agent.epsilon_decay_steps", "must be >= 1");

@@ -33,6 +33,7 @@ struct AgentKeys {
     f("replay_capacity", a.replay_capacity);
     f("target_period", a.target_period);
     f("tau", a.tau);
+    f("average_tau", a.average_tau);
     f("epsilon_start", a.epsilon_start);
     f("epsilon_end", a.epsilon_end);
     f("epsilon_decay_steps", a.epsilon_decay_steps);

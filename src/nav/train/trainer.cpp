@@ -152,7 +152,7 @@ const rl::DqnAgent& Trainer::agent() const {
 }
 
 const rl::Network<float>& Trainer::network() const {
-  return acting_ ? *acting_ : agent_ ? agent_->online() : ppo_->network();
+  return acting_ ? *acting_ : agent_ ? agent_->policy() : ppo_->network();
 }
 
 std::int64_t Trainer::updates() const { return agent_ ? agent_->updates() : ppo_ ? ppo_->updates() : 0; }

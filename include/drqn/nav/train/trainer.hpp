@@ -102,7 +102,8 @@ class Trainer {
   const std::vector<EvalLog>& evaluations() const { return evals_; }
   /// The DQN agent; throws Error for a PPO run.
   const rl::DqnAgent& agent() const;
-  /// The network that acts: the DQN agent's online network or the PPO policy.
+  /// The network that acts: the DQN agent's policy() (its online network, or their weight average
+  /// with agent.average_tau > 0) or the PPO policy.
   const rl::Network<float>& network() const;
   /// Writes network() as a model file with the metadata drqn-eval reads (agent, counters,
   /// stored_state, the costmap's 2D slice), as model.bin is written.
