@@ -1,5 +1,6 @@
-# The configuration of the shipped model, data/models/drqn.bin: drqn-oracle-commit.yaml, the
-# network alone taught by the committing seen-route oracle, one command of 1 000 000 steps on
-# one thread, 49 minutes on the 2-core machine (docs/training.md, "A teacher that commits to a
-# turn"; data/models/README.md). The main job's model, drqn-2h.bin, is cpu-2h.yaml's.
-inherit: drqn-oracle-commit.yaml
+# The configuration of the shipped model, data/models/drqn.bin: drqn-oracle-margins.yaml, the
+# network alone taught by the committing seen-route oracle with margins graded by its scores,
+# one command of 1 000 000 steps on one thread, 70 minutes on the 2-core machine beside other
+# work (docs/training.md, "Margins graded by the oracle's scores"; data/models/README.md). The
+# main job's model, drqn-2h.bin, is cpu-2h.yaml's.
+inherit: drqn-oracle-margins.yaml

@@ -145,13 +145,17 @@ TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
   EXPECT_DOUBLE_EQ(two.train.coffee_share, 0.3);
 }
 
-// drqn.yaml, the configuration of the shipped model, is drqn-oracle-commit.yaml: the oracle's
-// committing clone, within the two-hour budget on one thread.
-TEST(Configs, ShippedModelsConfigurationIsTheCommittingClone) {
+// drqn.yaml, the configuration of the shipped model, is drqn-oracle-margins.yaml: the oracle's
+// committing clone with margins graded by the oracle's scores, within the two-hour budget on
+// one thread.
+TEST(Configs, ShippedModelsConfigurationIsTheGradedMarginClone) {
   const TrainConfig shipped = load("drqn.yaml");
-  EXPECT_EQ(differences(load("drqn-oracle-commit.yaml"), shipped), std::set<std::string>{});
+  EXPECT_EQ(differences(load("drqn-oracle-margins.yaml"), shipped), std::set<std::string>{});
+  EXPECT_EQ(differences(load("drqn-oracle-commit.yaml"), shipped), std::set<std::string>{"oracle.margin_scale"});
   EXPECT_EQ(shipped.train.teacher, "oracle");
   EXPECT_DOUBLE_EQ(shipped.oracle.commit_m, 0.1);
+  EXPECT_DOUBLE_EQ(shipped.oracle.margin_scale_m, 0.3);
+  EXPECT_TRUE(shipped.dqnAgent().teacher_margins);
   EXPECT_EQ(shipped.train.threads, 1);
   EXPECT_LE(shipped.train.max_wall_s, 7200);
 }
