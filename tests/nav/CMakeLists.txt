@@ -1,4 +1,4 @@
-drqn_test(test_nav SOURCES test_controller.cpp test_evaluate.cpp test_collision.cpp test_perception_report.cpp test_shield.cpp test_waypoint.cpp test_recovery.cpp test_scan.cpp test_oracle.cpp test_distributed.cpp DEPS drqn::nav)
+drqn_test(test_nav SOURCES test_controller.cpp test_evaluate.cpp test_collision.cpp test_perception_report.cpp test_shield.cpp test_waypoint.cpp test_recovery.cpp test_scan.cpp test_oracle.cpp test_distributed.cpp test_plot.cpp DEPS drqn::nav)
 drqn_test(test_dwa SOURCES test_dwa.cpp DEPS drqn::nav)
 drqn_test(test_nav_configs SOURCES test_configs.cpp DEPS drqn::nav)
 # Training runs of seconds to a minute: outside the sanitizer job's unit label.

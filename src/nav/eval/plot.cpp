@@ -130,7 +130,24 @@ void polyline(cv::Mat& img, const Panel& p, const std::vector<double>& x, const 
   if (pts.size() >= 2) cv::polylines(img, pts, false, color, thickness, cv::LINE_AA);
 }
 
+constexpr double kLegendScale = 0.5;
+constexpr int kSwatch = 25, kSwatchGap = 5, kEntryGap = 20, kRowHeight = 20;
+
 }  // namespace
+
+std::vector<cv::Rect> legendBoxes(const std::vector<std::string>& labels, int left, int top, int width) {
+  std::vector<cv::Rect> boxes;
+  int x = left, y = top;
+  for (const auto& label : labels) {
+    int baseline = 0;
+    const cv::Size text = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, kLegendScale, 1, &baseline);
+    const int w = kSwatch + kSwatchGap + text.width;
+    if (x > left && x + w > left + width) x = left, y += kRowHeight;
+    boxes.emplace_back(x, y, w, kRowHeight - 4);
+    x += w + kEntryGap;
+  }
+  return boxes;
+}
 
 cv::Mat plotCurves(const std::vector<CurveSeries>& runs, int window, int width, int height) {
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -166,16 +183,29 @@ cv::Mat plotCurves(const std::vector<CurveSeries>& runs, int window, int width, 
                   cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 110, 230}, 1, cv::LINE_AA);
     }
   }
+  std::vector<std::string> labels;
+  for (const auto& r : runs) labels.push_back(r.label);
+  const std::vector<cv::Rect> legend = legendBoxes(labels, left + 10, top + 8, width - left - right - 20);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const cv::Scalar color = kColors[k % 6];
     polyline(img, ret, runs[k].steps, smooth_r[k], color, 2);
     polyline(img, suc, runs[k].steps, smooth_s[k], color, 2);
+  }
+  // The legend over the lines, each entry on white.
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    cv::rectangle(img, legend[k] + cv::Size(6, 2) - cv::Point(3, 1), {255, 255, 255}, cv::FILLED);
+    const cv::Point mid(legend[k].x, legend[k].y + legend[k].height / 2);
+    cv::line(img, mid, mid + cv::Point(kSwatch, 0), kColors[k % 6], 3);
+    cv::putText(img, runs[k].label, mid + cv::Point(kSwatch + kSwatchGap, 5), cv::FONT_HERSHEY_SIMPLEX, kLegendScale,
+                {20, 20, 20}, 1, cv::LINE_AA);
+  }
+  // The evaluations over every line, ringed so that a dot on a line of its own colour shows.
+  for (std::size_t k = 0; k < runs.size(); ++k) {
     for (std::size_t i = 0; i < runs[k].eval_steps.size(); ++i) {
-      cv::circle(img, suc.map(runs[k].eval_steps[i], runs[k].eval_success[i]), 4, color, cv::FILLED, cv::LINE_AA);
+      const cv::Point c = suc.map(runs[k].eval_steps[i], runs[k].eval_success[i]);
+      cv::circle(img, c, 5, {20, 20, 20}, cv::FILLED, cv::LINE_AA);
+      cv::circle(img, c, 4, kColors[k % 6], cv::FILLED, cv::LINE_AA);
     }
-    const cv::Point legend(left + 10 + 170 * static_cast<int>(k), top + 18);
-    cv::line(img, legend, legend + cv::Point(25, 0), color, 3);
-    cv::putText(img, runs[k].label, legend + cv::Point(30, 5), cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 20}, 1, cv::LINE_AA);
   }
   return img;
 }

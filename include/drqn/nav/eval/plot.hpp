@@ -27,8 +27,14 @@ CurveSeries seriesFromLogs(const std::string& label, const std::vector<EpisodeLo
 /// naming the file when it is missing or malformed.
 CurveSeries readRun(const std::string& dir, const std::string& label);
 
+/// Where plotCurves() puts each run's legend entry (a colour swatch and its label): left to right
+/// from (left, top), each as wide as its label's text, a new row when the next entry would pass
+/// left + width.
+std::vector<cv::Rect> legendBoxes(const std::vector<std::string>& labels, int left, int top, int width);
+
 /// Two panels (return, success rate) of width x height pixels, BGR. Moving averages over
-/// `window` episodes; level changes of the first series as dashed lines.
+/// `window` episodes; level changes of the first series as dashed lines; the held-out
+/// evaluations as ringed dots over every run's lines.
 cv::Mat plotCurves(const std::vector<CurveSeries>& runs, int window = 100, int width = 1000,
                    int height = 700);
 /// plotCurves() written as PNG (atomically).
