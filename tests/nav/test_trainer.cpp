@@ -5,6 +5,7 @@
 
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
+#include "network_values.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -468,11 +469,7 @@ TEST(Trainer, WeightAverageActsAndIsSaved) {
   EXPECT_NE(&t.network(), &t.agent().online());
   t.saveModel((dir / "policy.bin").string());
   t.agent().saveModel((dir / "agent.bin").string());
-  const auto values = [](const rl::Network<float>& n) {
-    std::vector<rl::Matrix<float>> v;
-    for (const auto* p : const_cast<rl::Network<float>&>(n).parameters()) v.push_back(p->value);
-    return v;
-  };
+  const auto values = drqn::test::parameterValues;
   EXPECT_EQ(values(rl::loadModel((dir / "policy.bin").string())), values(t.agent().policy()));
   EXPECT_NE(values(t.agent().policy()), values(t.agent().online()));
   TrainConfig bad = c;

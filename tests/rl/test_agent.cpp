@@ -3,6 +3,7 @@
 #include "drqn/rl/dqn_agent.hpp"
 
 #include "gradcheck.hpp"
+#include "network_values.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -728,11 +729,7 @@ TEST(DqnAgent, WeightAverageIsThePolyakAverageOfTheOnlineWeights) {
   // average_tau leaves the online training as it is; policy() is the running average
   // average ← (1 − τ)·average + τ·online after each update, saveModel() writes it, and
   // checkpoints resume it exactly.
-  const auto values = [](const Network<float>& n) {
-    std::vector<Matrix<float>> v;
-    for (const auto* p : const_cast<Network<float>&>(n).parameters()) v.push_back(p->value);
-    return v;
-  };
+  const auto values = drqn::test::parameterValues;
   DqnConfig c = memoryConfig(true, 8);
   DqnConfig avg = c;
   avg.average_tau = 0.25;
