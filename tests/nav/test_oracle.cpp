@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -211,6 +212,46 @@ TEST(Oracle, CommitKeepsTheTurnWhereTheOtherWayIsNearlyAsGood) {
   EXPECT_GT(label(90.0, 0.6, 1.0), 0.0);
 }
 
+// commit_on: label keeps the oracle's own previous label's turn, not the robot's. At 170 degrees
+// (the goal 10 degrees to the right) a robot turning left gets the right turn from a fresh
+// oracle; after a left label at -170 degrees (the goal 10 degrees to the left), a robot turning
+// right gets the left turn, the other way round from commit_on: turn.
+TEST(Oracle, CommitOnLabelKeepsItsOwnPreviousTurn) {
+  auto labels = [](OracleCommit on, double w_now) {
+    sim::Scenario s = emptyRoom();
+    s.start_x_m = 0.0;
+    OracleConfig config;
+    config.commit_m = 0.1;
+    config.commit_on = on;
+    OraclePolicy oracle(config);
+    sim::Env env;
+    oracle.attach(&env);
+    s.start_yaw_deg = 170.0;
+    sim::Observation obs = env.reset(s, 1);
+    oracle.reset();
+    obs.state[3] = static_cast<float>(w_now);
+    const double fresh = perception::actionVelocity(oracle.act(obs)).w_radps;
+    oracle.reset();
+    s.start_yaw_deg = -170.0;
+    obs = env.reset(s, 1);
+    const double first = perception::actionVelocity(oracle.act(obs)).w_radps;
+    s.start_yaw_deg = 170.0;
+    obs = env.reset(s, 1);
+    obs.state[3] = static_cast<float>(-w_now);
+    const double then = perception::actionVelocity(oracle.act(obs)).w_radps;
+    return std::array<double, 3>{fresh, first, then};
+  };
+  const auto own = labels(OracleCommit::Label, 0.6);
+  EXPECT_LT(own[0], 0.0);
+  EXPECT_GT(own[1], 0.0);
+  EXPECT_GT(own[2], 0.0);
+  const auto robot = labels(OracleCommit::Turn, 0.6);
+  EXPECT_GT(robot[0], 0.0);
+  EXPECT_GT(robot[1], 0.0);
+  EXPECT_LT(robot[2], 0.0);
+  EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{commit_on: label}")).commit_on, OracleCommit::Label);
+}
+
 // Label margins: 0 for the label, graded by score elsewhere. Facing the goal in the open, the
 // margins are symmetric in the turn and grow with it; facing a wall, the actions whose held path
 // is not clear get the full margin (255).
@@ -284,6 +325,7 @@ TEST(Oracle, KeysReadAndRefuseBadValues) {
   EXPECT_NE(message("{unseen_margin: -1}").find("unseen_margin"), std::string::npos);
   EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{route: seen}")).route, OracleRoute::Seen);
   EXPECT_EQ(OracleConfig{}.route, OracleRoute::Truth);
+  EXPECT_NE(message("{commit_on: robot}").find("commit_on"), std::string::npos);
   EXPECT_NE(message("{route: map}").find("route"), std::string::npos);
   EXPECT_EQ(OracleConfig::fromYaml(YAML::Load("{commit: 0.1}")).commit_m, 0.1);
   EXPECT_NE(message("{commit: -0.1}").find("commit"), std::string::npos);

@@ -79,6 +79,7 @@ void OraclePolicy::reset() {
     }
   }
   unseen_.clear();
+  last_label_w_ = 0.0;
 
   if (config_.route == OracleRoute::Seen) {
     const auto& parts = env_->world().primitives();
@@ -359,10 +360,15 @@ int OraclePolicy::act(const perception::Observation& observation) {
     need_unseen = std::min(config_.unseen_margin_m, unseenClearance(pose.x_m, pose.y_m) - 1e-3);
   }
   last_need_ = need, last_need_unseen_ = need_unseen;
-  const int choice = choose(pose, need, need_unseen);
-  // Commit: the robot turns one way (the observation's ω) and the choice turns the other; the
-  // best clear action that keeps the turn's sense is taken when it scores within commit_m.
-  const double w_now = observation.state[3];
+  const int label = commit(pose, choose(pose, need, need_unseen), need, need_unseen,
+                           config_.commit_on == OracleCommit::Label ? last_label_w_ : observation.state[3]);
+  last_label_w_ = perception::actionVelocity(label).w_radps;
+  return label;
+}
+
+int OraclePolicy::commit(const core::Pose2D& pose, int choice, double need, double need_unseen, double w_now) const {
+  // Commit: the turn kept (w_now) is one way and the choice turns the other; the best clear
+  // action that keeps the turn's sense is taken when it scores within commit_m.
   const double w_choice = perception::actionVelocity(choice).w_radps;
   if (config_.commit_m <= 0 || std::fabs(w_now) < 1e-3 || w_choice * w_now >= 0) return choice;
   const double choice_score = score(pose, choice, need, need_unseen);

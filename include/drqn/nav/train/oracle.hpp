@@ -27,6 +27,12 @@ enum class OracleRoute {
   Seen,   ///< the walls, and each obstacle part once the student's costmap has shown it
 };
 
+/// Whose turn the oracle's commit keeps.
+enum class OracleCommit {
+  Turn,   ///< the robot's: the observation's ω (the driver's last action)
+  Label,  ///< its own: the sense of its previous label this episode, whoever drove
+};
+
 /// Parameters of the oracle (the defaults are the teacher's).
 struct OracleConfig {
   double cell_m = 0.05;            ///< resolution of the ground-truth grid
@@ -49,6 +55,9 @@ struct OracleConfig {
   /// error), m; 0: never. Its labels then follow from the student's own input (its ω) where two
   /// ways round are nearly as good, instead of flipping with the pose.
   double commit_m = 0.0;
+  /// Whose turn commit keeps: the robot's (its ω), or the oracle's own previous label's, so that
+  /// a student that swings is not told to go on the way it has just swung.
+  OracleCommit commit_on = OracleCommit::Turn;
   /// Margins of its labels (train.teacher: oracle): an action's margin in the student's
   /// large-margin loss is the full one when its held path is not clear, else its score's excess
   /// over the label's (the fallback's score) over this many metres, capped at the full one; 0:
@@ -72,6 +81,8 @@ struct OracleConfig {
     v.choice("route", c.route, {{"truth", OracleRoute::Truth}, {"seen", OracleRoute::Seen}},
              "what the field is planned on: every obstacle, or the walls and the parts the costmap has shown");
     v("commit", c.commit_m, "m", "score slack within which the oracle keeps the robot's current turn sense");
+    v.choice("commit_on", c.commit_on, {{"turn", OracleCommit::Turn}, {"label", OracleCommit::Label}},
+             "whose turn commit keeps: the robot's (its ω) or the oracle's previous label's");
     v("margin_scale", c.margin_scale_m, "m", "score excess over the label's that earns an action the full margin (0: plain labels)");
   }
 };
@@ -84,7 +95,7 @@ struct OracleConfig {
 /// (GreedyGoalPolicy::actionToward), or of points a half and a quarter as far when that action,
 /// held for horizon_s, would come closer than margin_m to an obstacle. When none is clear, it takes the clear action that ends lowest on the field plus
 /// heading_weight times the angle between its end heading and the field's descent there. With
-/// commit, a choice that reverses the robot's turn gives way to the best action turning on, when
+/// commit, a choice that reverses the robot's turn (commit_on: label, its previous label's) gives way to the best action turning on, when
 /// that scores within commit_m of it.
 class OraclePolicy : public Policy {
  public:
@@ -132,6 +143,8 @@ class OraclePolicy : public Policy {
   // The fallback's score of `action` held for horizon_s (inf when its path is not clear), and of
   // a held path's end pose.
   double score(const core::Pose2D& pose, int action, double need, double need_unseen) const;
+  // The commit rule: `choice`, or the best action turning as w_now does when within commit_m.
+  int commit(const core::Pose2D& pose, int choice, double need, double need_unseen, double w_now) const;
   double endScore(const core::Pose2D& end) const;
   std::array<double, 2> lookaheadPoint(double x, double y, double length_m) const;
   // The lowest clearance along `action` held for horizon_s from `pose`; its end pose into `end`
@@ -144,6 +157,7 @@ class OraclePolicy : public Policy {
   OracleConfig config_;
   const sim::Env* env_ = nullptr;
   double last_need_ = kNoAct, last_need_unseen_ = 0.0;  // act()'s clearances, for labelMargins
+  double last_label_w_ = 0.0;  // ω of act()'s last label this episode (commit_on: label)
   static constexpr double kNoAct = -1e300;
   int nx_ = 0, ny_ = 0;
   double x0_ = 0.0, y0_ = 0.0;    // the grid's lower-left corner
