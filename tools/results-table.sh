@@ -46,8 +46,8 @@ heldout_rows=(
 
 # name | what the row is | drqn-eval arguments
 rows=(
-  "drqn-none|DRQN alone (\`drqn.bin\`, \`--controller none\`)|--model data/models/drqn.bin --controller none"
-  "drqn-2h-hybrid|DRQN in the hybrid stack (\`drqn-2h.bin\`, \`--controller hybrid\`, the main job)|--model data/models/drqn-2h.bin --controller hybrid"
+  "drqn-none|DRQN alone (\`drqn.bin\`, \`--controller none\`, the main job)|--model data/models/drqn.bin --controller none"
+  "drqn-2h-hybrid|DRQN in the hybrid stack (\`drqn-2h.bin\`, \`--controller hybrid\`, the hybrid preset)|--model data/models/drqn-2h.bin --controller hybrid"
   "drqn-hybrid|DRQN in the hybrid stack (\`drqn.bin\`, \`--controller hybrid\`)|--model data/models/drqn.bin --controller hybrid"
   "greedy-hybrid|straight-to-goal in the hybrid stack (\`--policy greedy --controller hybrid\`)|--policy greedy --controller hybrid"
   "greedy-none|straight-to-goal alone (\`--policy greedy --controller none\`)|--policy greedy --controller none"

@@ -58,12 +58,13 @@ fi
 cmake --build "$build_dir" -j "$(nproc)" >"$log" 2>&1 || fail "build"
 
 if ((run_main)); then
-  # The main job: the DRQN model of one 2-hour drqn-train run (data/models/drqn-2h.bin, docs/training.md)
-  # in the hybrid controller (data/controllers/hybrid.yaml, docs/controller.md), on the three scenario
-  # families, 200 episodes each (seeds 0-199, the same episodes for every method), with the paper's metrics.
-  model=$root/data/models/drqn-2h.bin
-  echo "drqn: evaluating $(basename "$model") in the hybrid controller (docs/controller.md) on random (final curriculum level), office-like and coffee-like scenarios"
-  "$build_dir/tools/drqn-eval" --model "$model" --controller hybrid --scenario all --episodes "${DRQN_EPISODES:-200}" \
+  # The main job: the shipped DRQN model (data/models/drqn.bin, one drqn-train command: docs/training.md)
+  # alone, its greedy action every step with nothing between it and the wheels (--controller none),
+  # on the three scenario families, 200 episodes each (seeds 0-199, the same episodes for every
+  # method), with the paper's metrics. The hybrid preset's command is in the README beside it.
+  model=$root/data/models/drqn.bin
+  echo "drqn: evaluating $(basename "$model"), the network alone (--controller none), on random (final curriculum level), office-like and coffee-like scenarios"
+  "$build_dir/tools/drqn-eval" --model "$model" --controller none --scenario all --episodes "${DRQN_EPISODES:-200}" \
     --json "$build_dir/eval-main.json" --quiet
   echo "metrics as JSON: $build_dir/eval-main.json (pictures: add --trajectories DIR to drqn-eval)"
 fi

@@ -21,7 +21,7 @@ if(TARGET drqn-train AND TARGET drqn-eval AND TARGET drqn-plot)
            COMMAND bash -c "rm -rf '${budget_dir}' && mkdir -p '${budget_dir}/drqn' && echo 'env_steps: 48' > '${budget_dir}/drqn/trainer_state.yaml' && bash '${PROJECT_SOURCE_DIR}/tools/compare.sh' --out '${budget_dir}' --build '${PROJECT_BINARY_DIR}' --episodes 1 drqn-no-lstm 2> '${budget_dir}.log' && grep -q 'budget: 48 ' '${budget_dir}.log' && grep -qx 'env_steps: 48' '${budget_dir}/drqn-no-lstm/trainer_state.yaml' && test -s '${budget_dir}/drqn-no-lstm/scenarios.json'")
   set_tests_properties(compare_budget PROPERTIES LABELS slow TIMEOUT 900)
 endif()
-# drqn-eval with the hybrid preset on the main job's model (two episodes): the banner names every
+# drqn-eval with the hybrid preset on its model, drqn-2h.bin (two episodes): the banner names every
 # part of the stack; and the controller's errors: an unknown preset, section or key.
 if(TARGET drqn-eval)
   set(eval_dir ${PROJECT_BINARY_DIR}/test-eval-recovery)
@@ -29,7 +29,7 @@ if(TARGET drqn-eval)
   add_test(NAME eval_recovery
            COMMAND bash -c "rm -rf '${eval_dir}' && mkdir -p '${eval_dir}' && '$<TARGET_FILE:drqn-eval>' --model '${PROJECT_SOURCE_DIR}/data/models/drqn-2h.bin' --controller hybrid --scenario office --episodes 2 --json '${eval_dir}/eval.json' --quiet > '${eval_dir}/out.txt' && grep -qx 'controller: hybrid' '${eval_dir}/out.txt' && grep -qx 'camera: 80x60, 57 x 43 deg, 0.8-4 m, 0.6 m high, pitched 5 deg down' '${eval_dir}/out.txt' && grep -q 'waypoints: lookahead 1 m, inflation 0.225 m, clearance cost 4 over 0.3 m, unknown cost 1, episode map at 0.05 m, start shadow 0.8 m, unknown edge 0.15 m)' '${eval_dir}/out.txt' && grep -q 'recovery: dwa after 25 steps without 0.3 m of progress, 15 steps' '${eval_dir}/out.txt' && grep -q 'outlier rescue: 2 voxels within 0.075 m' '${eval_dir}/out.txt' && grep -q 'start scan: 360 deg, then to the goal' '${eval_dir}/out.txt' && grep -q 'steps of the start scan: office' '${eval_dir}/out.txt' && grep -q 'office: policy .* m/s (.* steps) .*tracker .* m/s' '${eval_dir}/out.txt' && grep -q 'passage tracker: path within 0.55 m of an obstacle in the next 2 m, lookahead 0.3 m, 0.6 m/s' '${eval_dir}/out.txt' && grep -q 'steps driven by the passage tracker / the recovery fallback: office' '${eval_dir}/out.txt' && grep -q success_rate '${eval_dir}/eval.json' && ! ${eval_cmd} --controller hybird 2> '${eval_dir}/err.txt' && grep -q \"preset 'hybird' does not exist\" '${eval_dir}/err.txt' && ! ${eval_cmd} --controller hybrid --set planner.inflatoin=0.3 2> '${eval_dir}/err2.txt' && grep -q \"unknown key 'inflatoin'\" '${eval_dir}/err2.txt' && ! ${eval_cmd} --set tracker.enabled=true 2> '${eval_dir}/err3.txt' && grep -q 'tracker.enabled needs planner.enabled' '${eval_dir}/err3.txt' && ! ${eval_cmd} --set env.camera.mount.pich=5 2> '${eval_dir}/err4.txt' && grep -q \"unknown key 'pich'\" '${eval_dir}/err4.txt' && ! ${eval_cmd} --set scan.turn=900 2> '${eval_dir}/err5.txt' && grep -q 'turn = 900' '${eval_dir}/err5.txt'")
   set_tests_properties(eval_recovery PROPERTIES LABELS unit TIMEOUT 300)
-  # --controller hybrid reproduces the main job's metrics exactly: its JSON on five episodes per
+  # --controller hybrid reproduces the metrics of the stack it names exactly: its JSON on five episodes per
   # family, recorded with the flags the preset replaced (tests/data/eval-hybrid-5.json).
   set(hybrid_dir ${PROJECT_BINARY_DIR}/test-eval-hybrid)
   add_test(NAME eval_hybrid_json

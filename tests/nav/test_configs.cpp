@@ -126,7 +126,7 @@ TEST(Configs, SecondFineTuningDiffersFromTheFirstOnlyWhereItSays) {
   EXPECT_EQ(fs::path(ft2.train.init_model), (kConfigs / "../models/drqn-ft1.bin").lexically_normal());
 }
 
-// The one-command run (cpu-2h.yaml): cpu.yaml inside the main job's controller, mixing the
+// The one-command run (cpu-2h.yaml): cpu.yaml inside the hybrid preset's controller, mixing the
 // families after the curriculum, within the 2-hour budget.
 TEST(Configs, OneCommandRunTrainsCpuInsideTheMainJobsController) {
   const TrainConfig cpu = load("cpu.yaml"), two = load("cpu-2h.yaml");

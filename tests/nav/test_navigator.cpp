@@ -322,7 +322,7 @@ TEST(Navigator, SameActionsAsTheEnvironmentWithTheStartScan) {
   EXPECT_DOUBLE_EQ(back.controller.scan.turn_deg, 270.0);
 }
 
-// The main job's planner settings (the fine episode map, inflation 0.225 m, unknown cost 1,
+// The hybrid preset's planner settings (the fine episode map, inflation 0.225 m, unknown cost 1,
 // clearance cost 4; tracker clearance 0.55 m; the camera pitched 5 degrees down) through the
 // Navigator's `planner` keys and camera mount: the same actions as the closed loop.
 TEST(Navigator, SameActionsAsTheEnvironmentWithTheFinePlanner) {
