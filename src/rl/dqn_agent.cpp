@@ -39,6 +39,11 @@ void DqnConfig::validate() const {
     throw ConfigError("DqnConfig: td_weight must be finite and >= 0, got " + std::to_string(td_weight));
   if (td_weight == 0 && !(margin_weight > 0))
     throw ConfigError("DqnConfig: td_weight 0 needs margin_weight > 0 (the update would have no loss)");
+  if (!(replay_recent_share >= 0 && replay_recent_share <= 1))
+    throw ConfigError("DqnConfig: replay_recent_share must be in [0, 1], got " + std::to_string(replay_recent_share));
+  if (replay_recent_share > 0 && (replay_recent < 1 || replay_recent >= replay_capacity))
+    throw ConfigError("DqnConfig: replay_recent must be in [1, replay_capacity) with replay_recent_share > 0, got " +
+                      std::to_string(replay_recent));
   if (!(velocity_shuffle >= 0 && velocity_shuffle <= 1))
     throw ConfigError("DqnConfig: velocity_shuffle must be in [0, 1], got " + std::to_string(velocity_shuffle));
   if (velocity_shuffle > 0 && network.state_dim < 4)
@@ -142,6 +147,8 @@ ReplayConfig replayConfigOf(const DqnConfig& c) {
   c.validate();
   ReplayConfig r;
   r.capacity = c.replay_capacity;
+  r.recent = c.replay_recent;
+  r.recent_share = c.replay_recent_share;
   r.map_height = c.network.map_height;
   r.map_width = c.network.map_width;
   r.state_dim = c.network.state_dim;

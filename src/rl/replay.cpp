@@ -102,9 +102,11 @@ void SequenceReplay::sample(std::size_t batch, std::vector<TransitionRef>& out, 
   out.clear();
   if (size_ < 2) throw Error("SequenceReplay::sample: the replay holds no transition");
   const std::uint64_t oldest = next_ - size_;
+  const std::size_t recent = std::min<std::size_t>(config_.recent, size_);
   std::size_t tries = 0;
   while (out.size() < batch) {
-    const std::uint64_t g = oldest + rng_.uniformInt(size_);
+    const bool newest = config_.recent_share > 0 && recent > 0 && rng_.uniform() < config_.recent_share;
+    const std::uint64_t g = newest ? next_ - recent + rng_.uniformInt(recent) : oldest + rng_.uniformInt(size_);
     if (valid(g)) {
       const std::size_t s = slot(g);
       TransitionRef t{g, actions_[s], rewards_[s], (flags_[s] & 2) != 0, 1, teachers_[s]};

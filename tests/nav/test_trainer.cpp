@@ -518,6 +518,28 @@ TEST(TrainConfig, TeacherKeysAreCheckedByName) {
   EXPECT_EQ(wary.oracle.unseen_margin_m, 0.3);
 }
 
+TEST(TrainConfig, ReplayRecentKeysAreCheckedByName) {
+  auto message = [](const std::string& yaml) {
+    try {
+      TrainConfig::fromYaml(YAML::Load(yaml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string ok = "{agent: {replay_capacity: 1000000, replay_recent: 200000, replay_recent_share: 0.5}}";
+  EXPECT_EQ(message(ok), "no error");
+  const TrainConfig back = TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load(ok)).toYaml());
+  EXPECT_EQ(back.agent.replay_recent, 200000u);
+  EXPECT_DOUBLE_EQ(back.agent.replay_recent_share, 0.5);
+  EXPECT_EQ(back.dqnAgent().replay_recent, 200000u);
+  EXPECT_NE(message("{agent: {replay_recent: 1000, replay_recent_share: 1.5}}").find("agent.replay_recent_share"),
+            std::string::npos);
+  EXPECT_NE(message("{agent: {replay_capacity: 5000, replay_recent: 5000, replay_recent_share: 0.5}}").find("agent.replay_recent"),
+            std::string::npos);
+  EXPECT_NE(message("{agent: {replay_recent_share: 0.5}}").find("agent.replay_recent"), std::string::npos);
+}
+
 // The rows of a run's log.csv (header skipped), each split at its commas.
 std::vector<std::vector<std::string>> logRows(const fs::path& dir) {
   std::ifstream log(dir / "log.csv");

@@ -768,6 +768,13 @@ TEST(DqnAgent, WeightAverageIsThePolyakAverageOfTheOnlineWeights) {
   std::remove(path.c_str());
   avg.average_tau = 1.5;
   EXPECT_THROW(avg.validate(), ConfigError);
+  avg.average_tau = 0.0;
+  avg.replay_recent_share = 0.5;  // replay_recent 0: not in [1, replay_capacity)
+  EXPECT_THROW(avg.validate(), ConfigError);
+  avg.replay_recent = avg.replay_capacity / 2;
+  EXPECT_NO_THROW(avg.validate());
+  avg.replay_recent_share = -0.1;
+  EXPECT_THROW(avg.validate(), ConfigError);
 }
 
 TEST(DqnAgent, TeacherMarginsOfAllFullAreThePlainLargeMarginLoss) {

@@ -302,6 +302,39 @@ TEST(Replay, SamplingIsDeterministicPerSeed) {
   EXPECT_LT(same_c, 64);  // another seed draws other transitions
 }
 
+// recent_share p: a draw comes from the newest `recent` frames with probability p, else from
+// all stored frames. With 400 of 2000 frames recent, the newest 400 get p + (1 - p) / 5 of the
+// draws (within 4 standard deviations over 20 000), p = 1 all of them, and p = 0 draws exactly
+// what a replay without the keys draws.
+TEST(Replay, RecentShareDrawsFromTheNewestFrames) {
+  auto newestShare = [](double share, std::vector<TransitionRef>* out = nullptr) {
+    ReplayConfig c = config(2000, 12);
+    c.recent = 400;
+    c.recent_share = share;
+    SequenceReplay r(c);
+    fill(r, 600, 3);
+    EXPECT_EQ(r.size(), 2000u);
+    std::vector<TransitionRef> batch;
+    r.sample(20000, batch);
+    const std::uint64_t newest = r.totalFrames() - 400;
+    int in_newest = 0;
+    for (const auto& t : batch) in_newest += t.index >= newest;
+    if (out) *out = batch;
+    return in_newest / 20000.0;
+  };
+  const double sd = std::sqrt(0.6 * 0.4 / 20000.0);
+  EXPECT_NEAR(newestShare(0.5), 0.5 + 0.5 * 0.2, 4 * sd);
+  EXPECT_NEAR(newestShare(0.0), 0.2, 4 * std::sqrt(0.2 * 0.8 / 20000.0));
+  EXPECT_DOUBLE_EQ(newestShare(1.0), 1.0);
+  std::vector<TransitionRef> off, plain;
+  newestShare(0.0, &off);
+  SequenceReplay r(config(2000, 12));
+  fill(r, 600, 3);
+  r.sample(20000, plain);
+  ASSERT_EQ(off.size(), plain.size());
+  for (std::size_t i = 0; i < off.size(); ++i) ASSERT_EQ(off[i].index, plain[i].index) << i;
+}
+
 TEST(Replay, BadFramesAndEmptyReplayThrow) {
   SequenceReplay r(config(100, 1));
   std::vector<std::uint8_t> small(kH * kW - 1);

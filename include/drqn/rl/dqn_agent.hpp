@@ -26,6 +26,10 @@ struct DqnConfig {
   int n_step = 1;
   int batch_size = 1024;
   std::size_t replay_capacity = 200000;
+  /// A share replay_recent_share of each batch is drawn from the newest replay_recent frames,
+  /// the rest from the whole replay (ReplayConfig::recent); 0: uniform over the replay.
+  std::size_t replay_recent = 0;
+  double replay_recent_share = 0.0;
   int target_period = 500;       ///< updates between target copies (the authors' code), when tau == 0
   double tau = 0.0;              ///< > 0: Polyak update target ← (1−τ)·target + τ·online after every update
   /// > 0: an exponential moving average of the online weights, average ← (1−τ)·average +

@@ -13,6 +13,11 @@ namespace drqn::rl {
 
 struct ReplayConfig {
   std::size_t capacity = 200000;  ///< frames (≈ steps) kept; the oldest are overwritten
+  /// Recency: a share recent_share of the draws comes from the newest `recent` frames, the rest
+  /// from all stored ones, so that a large replay keeps old states without their crowding the
+  /// batch. recent_share 0: every draw uniform over the stored frames.
+  std::size_t recent = 0;
+  double recent_share = 0.0;
   int map_height = 60;
   int map_width = 60;
   int state_dim = 4;
@@ -69,7 +74,8 @@ class SequenceReplay {
   /// Bytes held by the buffers (maps, states, transitions with teacher labels, stored LSTM states).
   std::size_t memoryBytes() const;
 
-  /// Draws `batch` valid transitions uniformly with replacement, with the replay's own seeded
+  /// Draws `batch` valid transitions uniformly with replacement (with recent_share, each from
+  /// the newest `recent` frames with that probability, else from all), with the replay's own seeded
   /// generator (deterministic per seed and call sequence), each with the teacher's action at
   /// its first frame (TransitionRef::teacher). Throws Error when none is valid.
   /// n_step > 1: each becomes the n-step transition g → g + n (rewards summed with

@@ -227,6 +227,9 @@ void TrainConfig::validate() const {
   if (a.replay_capacity < static_cast<std::size_t>(a.batch_size)) {
     bad("agent.replay_capacity", "must be at least agent.batch_size");
   }
+  if (!(a.replay_recent_share >= 0 && a.replay_recent_share <= 1)) bad("agent.replay_recent_share", "must be in [0, 1]");
+  if (a.replay_recent_share > 0 && (a.replay_recent < 1 || a.replay_recent >= a.replay_capacity))
+    bad("agent.replay_recent", "must be in [1, agent.replay_capacity) with agent.replay_recent_share > 0");
   if (a.target_period < 1 && !(a.tau > 0)) bad("agent.target_period", "must be >= 1 (or set tau)");
   if (!(a.tau >= 0 && a.tau <= 1)) bad("agent.tau", "must be in [0, 1]");
   if (!(a.average_tau >= 0 && a.average_tau <= 1)) bad("agent.average_tau", "must be in [0, 1]");

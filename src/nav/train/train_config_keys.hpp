@@ -31,6 +31,8 @@ struct AgentKeys {
     f("gamma", a.gamma);
     f("batch_size", a.batch_size);
     f("replay_capacity", a.replay_capacity);
+    f("replay_recent", a.replay_recent);
+    f("replay_recent_share", a.replay_recent_share);
     f("target_period", a.target_period);
     f("tau", a.tau);
     f("average_tau", a.average_tau);
