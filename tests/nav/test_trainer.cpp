@@ -38,6 +38,16 @@ std::string bytesOf(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
+// The error a training config's YAML gives, or "no error".
+std::string configMessage(const std::string& yaml) {
+  try {
+    TrainConfig::fromYaml(YAML::Load(yaml));
+  } catch (const Error& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(TrainConfig, TinyConfigLoads) {
   const TrainConfig c = tinyConfig();
   EXPECT_EQ(c.agent.network.lstm_hidden, 64);
@@ -46,45 +56,37 @@ TEST(TrainConfig, TinyConfigLoads) {
 }
 
 TEST(TrainConfig, BadValuesNameTheKey) {
-  auto message = [](const std::string& yaml) {
-    try {
-      TrainConfig::fromYaml(YAML::Load(yaml));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(message("{agent: {learning_rte: 0.1}}").find("agent.learning_rte"), std::string::npos);
-  EXPECT_NE(message("{agent: {learning_rate: -0.1}}").find("agent.learning_rate"), std::string::npos);
-  EXPECT_NE(message("{agent: {batch_size: 0}}").find("agent.batch_size"), std::string::npos);
-  EXPECT_NE(message("{agent: {learning_rate_final: 0}}").find("agent.learning_rate_final"), std::string::npos);
-  EXPECT_NE(message("{agent: {learning_rate_decay_updates: -5}}").find("agent.learning_rate_decay_updates"),
+  EXPECT_NE(configMessage("{agent: {learning_rte: 0.1}}").find("agent.learning_rte"), std::string::npos);
+  EXPECT_NE(configMessage("{agent: {learning_rate: -0.1}}").find("agent.learning_rate"), std::string::npos);
+  EXPECT_NE(configMessage("{agent: {batch_size: 0}}").find("agent.batch_size"), std::string::npos);
+  EXPECT_NE(configMessage("{agent: {learning_rate_final: 0}}").find("agent.learning_rate_final"), std::string::npos);
+  EXPECT_NE(configMessage("{agent: {learning_rate_decay_updates: -5}}").find("agent.learning_rate_decay_updates"),
             std::string::npos);
-  EXPECT_EQ(message("{agent: {learning_rate_final: 5.0e-5, learning_rate_decay_updates: 50000}}"), "no error");
-  EXPECT_NE(message("{agent: {batch_size: 64, replay_capacity: 10}}").find("agent.replay_capacity"),
+  EXPECT_EQ(configMessage("{agent: {learning_rate_final: 5.0e-5, learning_rate_decay_updates: 50000}}"), "no error");
+  EXPECT_NE(configMessage("{agent: {batch_size: 64, replay_capacity: 10}}").find("agent.replay_capacity"),
             std::string::npos);
-  EXPECT_NE(message("{agent: {gamma: fast}}").find("agent.gamma"), std::string::npos);
-  EXPECT_NE(message("{train: {num_envs: 0}}").find("train.num_envs"), std::string::npos);
-  EXPECT_NE(message("{network: resnet}").find("network"), std::string::npos);
-  EXPECT_NE(message("{speed: 3}").find("speed"), std::string::npos);
-  EXPECT_NE(message("{env: {max_stepz: 3}}").find("max_stepz"), std::string::npos);
-  EXPECT_NE(message("{train: {office_share: -0.1}}").find("train.office_share"), std::string::npos);
-  EXPECT_NE(message("{train: {coffee_share: 1.5}}").find("train.coffee_share"), std::string::npos);
-  EXPECT_NE(message("{train: {office_share: 0.5, coffee_share: 0.5}}").find("below 1"), std::string::npos);
-  EXPECT_NE(message("{train: {office_share: 0.2}, env: {scenario: {family: office}}}").find("train.office_share"),
+  EXPECT_NE(configMessage("{agent: {gamma: fast}}").find("agent.gamma"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {num_envs: 0}}").find("train.num_envs"), std::string::npos);
+  EXPECT_NE(configMessage("{network: resnet}").find("network"), std::string::npos);
+  EXPECT_NE(configMessage("{speed: 3}").find("speed"), std::string::npos);
+  EXPECT_NE(configMessage("{env: {max_stepz: 3}}").find("max_stepz"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {office_share: -0.1}}").find("train.office_share"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {coffee_share: 1.5}}").find("train.coffee_share"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {office_share: 0.5, coffee_share: 0.5}}").find("below 1"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {office_share: 0.2}, env: {scenario: {family: office}}}").find("train.office_share"),
             std::string::npos);
-  EXPECT_EQ(message("{train: {office_share: 0.2, coffee_share: 0.3}}"), "no error");
-  EXPECT_NE(message("{train: {mix_after_curriculum: true}}").find("train.mix_after_curriculum"), std::string::npos);
-  EXPECT_NE(message("{train: {eval_families: [random, random]}}").find("twice"), std::string::npos);
-  EXPECT_NE(message("{tracker: {enabled: true}}").find("tracker.enabled"), std::string::npos);
-  EXPECT_NE(message("{tracker: {speed: 0.5}}").find("speed"), std::string::npos);
-  EXPECT_EQ(message("{waypoints: {enabled: true}, tracker: {enabled: true, horizon: 1.5}}"), "no error");
-  EXPECT_NE(message("{train: {eval_families: [random, kitchen]}}").find("train.eval_families"), std::string::npos);
-  EXPECT_NE(message("{train: {eval_families: office}}").find("train.eval_families"), std::string::npos);
-  EXPECT_NE(message("{train: {timeout_replay_steps: -1}}").find("train.timeout_replay_steps"), std::string::npos);
-  EXPECT_NE(message("{algorithm: ppo, network: ppo3, train: {timeout_replay_steps: 50}}").find("dqn only"),
+  EXPECT_EQ(configMessage("{train: {office_share: 0.2, coffee_share: 0.3}}"), "no error");
+  EXPECT_NE(configMessage("{train: {mix_after_curriculum: true}}").find("train.mix_after_curriculum"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {eval_families: [random, random]}}").find("twice"), std::string::npos);
+  EXPECT_NE(configMessage("{tracker: {enabled: true}}").find("tracker.enabled"), std::string::npos);
+  EXPECT_NE(configMessage("{tracker: {speed: 0.5}}").find("speed"), std::string::npos);
+  EXPECT_EQ(configMessage("{waypoints: {enabled: true}, tracker: {enabled: true, horizon: 1.5}}"), "no error");
+  EXPECT_NE(configMessage("{train: {eval_families: [random, kitchen]}}").find("train.eval_families"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {eval_families: office}}").find("train.eval_families"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {timeout_replay_steps: -1}}").find("train.timeout_replay_steps"), std::string::npos);
+  EXPECT_NE(configMessage("{algorithm: ppo, network: ppo3, train: {timeout_replay_steps: 50}}").find("dqn only"),
             std::string::npos);
-  EXPECT_EQ(message("{train: {office_share: 0.2, mix_after_curriculum: true, eval_families: [coffee, office]}}"),
+  EXPECT_EQ(configMessage("{train: {office_share: 0.2, mix_after_curriculum: true, eval_families: [coffee, office]}}"),
             "no error");
 }
 
@@ -483,61 +485,45 @@ TEST(Trainer, WeightAverageActsAndIsSaved) {
 }
 
 TEST(TrainConfig, TeacherKeysAreCheckedByName) {
-  auto message = [](const std::string& yaml) {
-    try {
-      TrainConfig::fromYaml(YAML::Load(yaml));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_EQ(message("{train: {teacher: hybrid, teacher_steps: 1000}}"), "no error");
-  EXPECT_NE(message("{train: {teacher: hybird}}").find("train.teacher"), std::string::npos);
-  EXPECT_NE(message("{train: {teacher_steps: 100}}").find("needs train.teacher"), std::string::npos);
-  EXPECT_NE(message("{train: {teacher: hybrid, teacher_steps: -1}}").find("train.teacher_steps"), std::string::npos);
-  EXPECT_NE(message("{train: {teacher: hybrid, teacher_floor: 1.5}}").find("train.teacher_floor"), std::string::npos);
-  EXPECT_NE(message("{train: {teacher_floor: 0.2}}").find("needs train.teacher"), std::string::npos);
+  EXPECT_EQ(configMessage("{train: {teacher: hybrid, teacher_steps: 1000}}"), "no error");
+  EXPECT_NE(configMessage("{train: {teacher: hybird}}").find("train.teacher"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {teacher_steps: 100}}").find("needs train.teacher"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {teacher: hybrid, teacher_steps: -1}}").find("train.teacher_steps"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {teacher: hybrid, teacher_floor: 1.5}}").find("train.teacher_floor"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {teacher_floor: 0.2}}").find("needs train.teacher"), std::string::npos);
   EXPECT_EQ(TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle, teacher_floor: 0.2}}")).toYaml())
                 .train.teacher_floor,
             0.2);
-  EXPECT_NE(message("{train: {teacher: hybrid}, waypoints: {enabled: true}}").find("waypoints must be off"),
+  EXPECT_NE(configMessage("{train: {teacher: hybrid}, waypoints: {enabled: true}}").find("waypoints must be off"),
             std::string::npos);
   const TrainConfig c = TrainConfig::fromYaml(YAML::Load("{train: {teacher: hybrid, teacher_steps: 1000}}"));
   const TrainConfig back = TrainConfig::fromYaml(c.toYaml());
   EXPECT_EQ(back.train.teacher, "hybrid");
   EXPECT_EQ(back.train.teacher_steps, 1000);
-  EXPECT_EQ(message("{train: {teacher: oracle, teacher_steps: 1000}}"), "no error");
+  EXPECT_EQ(configMessage("{train: {teacher: oracle, teacher_steps: 1000}}"), "no error");
   EXPECT_EQ(TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle}}")).toYaml()).train.teacher,
             "oracle");
-  EXPECT_NE(message("{algorithm: ppo, train: {teacher: oracle}}").find("needs algorithm dqn"), std::string::npos);
+  EXPECT_NE(configMessage("{algorithm: ppo, train: {teacher: oracle}}").find("needs algorithm dqn"), std::string::npos);
   // The oracle's keys: only with the oracle teacher, written back with it.
-  EXPECT_NE(message("{oracle: {unseen_margin: 0.3}}").find("need train.teacher: oracle"), std::string::npos);
-  EXPECT_NE(message("{train: {teacher: oracle}, oracle: {unseen: 0.3}}").find("oracle: unknown key 'unseen'"), std::string::npos);
+  EXPECT_NE(configMessage("{oracle: {unseen_margin: 0.3}}").find("need train.teacher: oracle"), std::string::npos);
+  EXPECT_NE(configMessage("{train: {teacher: oracle}, oracle: {unseen: 0.3}}").find("oracle: unknown key 'unseen'"), std::string::npos);
   const TrainConfig wary =
       TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load("{train: {teacher: oracle}, oracle: {unseen_margin: 0.3}}")).toYaml());
   EXPECT_EQ(wary.oracle.unseen_margin_m, 0.3);
 }
 
 TEST(TrainConfig, ReplayRecentKeysAreCheckedByName) {
-  auto message = [](const std::string& yaml) {
-    try {
-      TrainConfig::fromYaml(YAML::Load(yaml));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   const std::string ok = "{agent: {replay_capacity: 1000000, replay_recent: 200000, replay_recent_share: 0.5}}";
-  EXPECT_EQ(message(ok), "no error");
+  EXPECT_EQ(configMessage(ok), "no error");
   const TrainConfig back = TrainConfig::fromYaml(TrainConfig::fromYaml(YAML::Load(ok)).toYaml());
   EXPECT_EQ(back.agent.replay_recent, 200000u);
   EXPECT_DOUBLE_EQ(back.agent.replay_recent_share, 0.5);
   EXPECT_EQ(back.dqnAgent().replay_recent, 200000u);
-  EXPECT_NE(message("{agent: {replay_recent: 1000, replay_recent_share: 1.5}}").find("agent.replay_recent_share"),
+  EXPECT_NE(configMessage("{agent: {replay_recent: 1000, replay_recent_share: 1.5}}").find("agent.replay_recent_share"),
             std::string::npos);
-  EXPECT_NE(message("{agent: {replay_capacity: 5000, replay_recent: 5000, replay_recent_share: 0.5}}").find("agent.replay_recent"),
+  EXPECT_NE(configMessage("{agent: {replay_capacity: 5000, replay_recent: 5000, replay_recent_share: 0.5}}").find("agent.replay_recent"),
             std::string::npos);
-  EXPECT_NE(message("{agent: {replay_recent_share: 0.5}}").find("agent.replay_recent"), std::string::npos);
+  EXPECT_NE(configMessage("{agent: {replay_recent_share: 0.5}}").find("agent.replay_recent"), std::string::npos);
 }
 
 // The rows of a run's log.csv (header skipped), each split at its commas.
