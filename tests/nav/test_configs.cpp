@@ -6,6 +6,7 @@
 
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/env.hpp"
+#include "config_message.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -347,14 +348,7 @@ TEST(Configs, ComparisonNetworksAreTheMethods) {
   EXPECT_EQ(nocur.env.scenario.level, nocur.env.scenario.random.finalLevel());
 }
 
-std::string message(const std::string& yaml) {
-  try {
-    TrainConfig::fromYaml(YAML::Load(yaml));
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+const auto message = drqn::test::configMessage;
 
 TEST(Configs, MarginLossKeysAreReadAndValidatedByName) {
   // defaults: off, DQfD's margin, no fade

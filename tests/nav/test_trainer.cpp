@@ -5,6 +5,7 @@
 
 #include "drqn/rl/serialize.hpp"
 #include "drqn/sim/vector_env.hpp"
+#include "config_message.hpp"
 #include "network_values.hpp"
 #include "temp_dir.hpp"
 
@@ -38,15 +39,7 @@ std::string bytesOf(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-// The error a training config's YAML gives, or "no error".
-std::string configMessage(const std::string& yaml) {
-  try {
-    TrainConfig::fromYaml(YAML::Load(yaml));
-  } catch (const Error& e) {
-    return std::string(e.what());
-  }
-  return std::string("no error");
-}
+using drqn::test::configMessage;
 
 TEST(TrainConfig, TinyConfigLoads) {
   const TrainConfig c = tinyConfig();
